@@ -1,0 +1,113 @@
+//! The one error type of gravkernel.
+
+/// Everything that can go wrong in gravkernel. Every variant names the offending input so that a
+/// user (or the Python layer, which turns these into `ValueError`) can fix it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A number outside its allowed range (this includes NaN and infinity).
+    #[error("{field} = {value} is not allowed: it must be {allowed}")]
+    OutOfRange {
+        /// Dotted name of the field, e.g. `bars[0].mass`.
+        field: String,
+        /// The value that was given.
+        value: f64,
+        /// Human-readable allowed range, e.g. `finite and > 0 kg`.
+        allowed: String,
+    },
+    /// A transmitter body whose swept volume would intersect the detector (or another body).
+    #[error(
+        "{body} would hit {other} at d0 = {d0} m (clearance {clearance:.6} m over a full turn); \
+         d0 must be greater than {min_d0:.6} m"
+    )]
+    Collision {
+        /// Which body, e.g. `bars[0]`.
+        body: String,
+        /// What it would hit, e.g. `the detector`.
+        other: String,
+        /// The distance that was asked for, m.
+        d0: f64,
+        /// Smallest gap over a full turn (negative: overlap), m.
+        clearance: f64,
+        /// Smallest distance d0 that keeps the body clear, m.
+        min_d0: f64,
+    },
+    /// Two transmitter bodies whose swept volumes overlap.
+    #[error(
+        "{body} and {other} would collide: their swept volumes overlap by {overlap:.6} m; \
+         move them apart along x (or in z)", overlap = -gap
+    )]
+    BodiesOverlap {
+        /// The first body, e.g. `bars[0]`.
+        body: String,
+        /// The second body.
+        other: String,
+        /// Gap between the swept volumes (negative: overlap), m.
+        gap: f64,
+    },
+    /// A configuration name that cannot be parsed for this setup.
+    #[error("unknown configuration '{name}': {reason}")]
+    UnknownConfiguration {
+        /// The name that was given.
+        name: String,
+        /// Why it was rejected and what is allowed.
+        reason: String,
+    },
+    /// A setup file that cannot be read as the gravpy schema.
+    #[error("setup file: {0}")]
+    SetupFile(String),
+    /// A request so large that it would exhaust memory or run for hours.
+    #[error("{what} is too large: {estimate}; the limit is {limit}")]
+    TooLarge {
+        /// What is too large, e.g. `resolution`.
+        what: String,
+        /// Estimated size.
+        estimate: String,
+        /// The limit.
+        limit: String,
+    },
+    /// The caller asked to stop (e.g. Ctrl-C) between chunks of work.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+/// Result alias used throughout gravkernel.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn check_positive(field: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed: format!("finite and > 0 {unit}").trim_end().to_string(),
+        })
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn check_finite(field: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed: format!("finite ({unit})"),
+        })
+    }
+}
+
+/// Checks that an integer count lies in `lo..=hi`.
+pub(crate) fn check_count(field: &str, value: usize, lo: usize, hi: usize) -> Result<()> {
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            field: field.to_string(),
+            value: value as f64,
+            allowed: format!("an integer from {lo} to {hi}"),
+        })
+    }
+}

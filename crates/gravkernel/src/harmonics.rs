@@ -1,0 +1,58 @@
+//! Angular samples over one turn to complex harmonic coefficients (DESIGN.md §2.4).
+
+use crate::error::{Error, Result};
+use num_complex::Complex64;
+use realfft::RealFftPlanner;
+
+/// Coefficients c_n = (1/N) sum_j F_j exp(-i n 2 pi j / N) for n = 0 ..= N/2, so that
+/// F(phi) = c_0 + sum_{n >= 1} 2 |c_n| cos(n phi + arg c_n).
+pub fn coefficients(samples: &[f64]) -> Result<Vec<Complex64>> {
+    let n = samples.len();
+    if n < 2 {
+        return Err(Error::OutOfRange {
+            field: "resolution.angles".into(),
+            value: n as f64,
+            allowed: "at least 2".into(),
+        });
+    }
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(n);
+    let mut input = samples.to_vec();
+    let mut spectrum = fft.make_output_vec();
+    fft.process(&mut input, &mut spectrum)
+        .map_err(|e| Error::SetupFile(format!("internal FFT error: {e}")))?;
+    let scale = 1.0 / n as f64;
+    Ok(spectrum.into_iter().map(|c| c * scale).collect())
+}
+
+/// Amplitude |F_n| of harmonic `n` from its coefficient: |c_0| for n = 0, 2 |c_n| otherwise.
+pub fn amplitude(n: usize, c: Complex64) -> f64 {
+    if n == 0 {
+        c.norm()
+    } else {
+        2.0 * c.norm()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_amplitude_and_phase_of_a_cosine() {
+        let n = 64;
+        let samples: Vec<f64> = (0..n)
+            .map(|j| {
+                let phi = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+                1.5 + 0.7 * (2.0 * phi + 0.3).cos() + 0.2 * (5.0 * phi - 1.0).cos()
+            })
+            .collect();
+        let c = coefficients(&samples).unwrap();
+        assert!((c[0].re - 1.5).abs() < 1e-14);
+        assert!((amplitude(2, c[2]) - 0.7).abs() < 1e-14);
+        assert!((c[2].arg() - 0.3).abs() < 1e-13);
+        assert!((amplitude(5, c[5]) - 0.2).abs() < 1e-14);
+        assert!((c[5].arg() + 1.0).abs() < 1e-13);
+        assert!(c[3].norm() < 1e-15);
+    }
+}

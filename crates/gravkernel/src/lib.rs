@@ -1,0 +1,53 @@
+//! # gravkernel
+//!
+//! Dynamic Newtonian gravity between rotating transmitter bodies and a resonant beam detector,
+//! after Brack et al., *Dynamic gravitational excitation of structural resonances in the hertz
+//! regime using two rotating bars* (ETH Zurich). Pure Rust, no Python.
+//!
+//! Conventions (binding for every part; see `DESIGN.md`): x runs along the detector from
+//! 0 to L_d, y points from the detector towards the transmitters (the bending direction), z is
+//! up. A bar's angle is counted counter-clockwise from +x; at t = 0 every bar points at the
+//! detector (phi = 90 deg). Harmonic coefficients follow c_n = (1/N) sum_j F(t_j)
+//! e^{-i n Omega t_j}, so F(t) = F_0 + sum_n |F_n| cos(n Omega t + phi_n) with |F_n| = 2 |c_n|.
+//! All quantities are SI.
+//!
+//! ```
+//! use gravkernel::{Configuration, Engine, Resolution, Setup};
+//!
+//! let setup = Setup::paper();
+//! let engine = Engine::new(setup.clone(), Resolution::converged())?;
+//! let sweep = engine.sweep(&[0.3], |_, _| std::ops::ControlFlow::Continue(()))?;
+//! let config = Configuration::parse("CW-CCW", setup.bars.len())?;
+//! let response = sweep.response(&setup, &config, 0, 2)?;
+//! println!("|Gamma| = {:.4e} kg/m^2, v = {:.3e} m/s", response.gamma.norm(), response.velocity.norm());
+//! assert!(response.velocity.norm() > 1e-8 && response.velocity.norm() < 1e-6);
+//! # Ok::<(), gravkernel::Error>(())
+//! ```
+
+pub mod beam;
+pub mod bodies;
+pub mod configuration;
+pub mod detector;
+pub mod error;
+pub mod harmonics;
+pub mod kernel;
+pub mod parallel;
+pub mod quadrature;
+pub mod resolution;
+pub mod response;
+pub mod setup;
+pub mod spec;
+pub mod sweep;
+
+pub use beam::{BendingMode, FreeFreeBeam};
+pub use bodies::{Bar, BarRule, PointCloud};
+pub use configuration::{all_configurations, all_names, Configuration, Direction};
+pub use detector::{DetectorModel, DetectorNodes, DetectorRule};
+pub use error::{Error, Result};
+pub use num_complex::Complex64;
+pub use quadrature::AxisRule;
+pub use resolution::Resolution;
+pub use response::{gravitational_wave_power, Response};
+pub use setup::{Setup, G_CODATA_2018};
+pub use spec::SetupSpec;
+pub use sweep::{Engine, Sweep};

@@ -1,0 +1,128 @@
+//! Numerical resolution: how finely bars, detector and the turn are sampled.
+
+use crate::bodies::BarRule;
+use crate::detector::{DetectorModel, DetectorRule};
+use crate::error::{check_count, Error, Result};
+use crate::quadrature::AxisRule;
+
+/// Largest number of point masses per body accepted.
+pub const MAX_BODY_POINTS: usize = 5_000_000;
+/// Largest number of detector nodes accepted.
+pub const MAX_DETECTOR_NODES: usize = 5_000_000;
+/// Largest number of angle samples accepted.
+pub const MAX_ANGLES: usize = 65_536;
+/// Largest number of point-pair interactions accepted for one distance (about an hour of work
+/// on a laptop); larger requests are refused up front with the estimate.
+pub const MAX_INTERACTIONS_PER_DISTANCE: f64 = 1e13;
+
+/// Everything that sets the numerical error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resolution {
+    /// How each bar is split into point masses.
+    pub bar: BarRule,
+    /// How the detector is sampled.
+    pub detector: DetectorRule,
+    /// 1D line or 3D volume detector.
+    pub model: DetectorModel,
+    /// Angle samples over one full turn (DESIGN.md §2.4), 64 by default.
+    pub angles: usize,
+    /// Use the half-turn symmetry of a symmetric bar: sample half a turn and repeat it.
+    pub half_turn_symmetry: bool,
+}
+
+impl Resolution {
+    /// The paper's resolution (App. B): 396 equal cells per bar (99 x 2 x 2), 64 angles, and a
+    /// 3D detector of 576 Gauss-Legendre nodes (36 cells x 4 along x, 2 x 2 across).
+    pub const fn paper() -> Self {
+        Self {
+            bar: BarRule {
+                length: AxisRule::new(99, 1),
+                width: AxisRule::new(2, 1),
+                height: AxisRule::new(2, 1),
+            },
+            detector: DetectorRule {
+                length: AxisRule::new(36, 4),
+                width: AxisRule::new(1, 2),
+                height: AxisRule::new(1, 2),
+            },
+            model: DetectorModel::Volume,
+            angles: 64,
+            half_turn_symmetry: true,
+        }
+    }
+
+    /// The default: Gauss-Legendre throughout, 3D, converged to better than 1e-4 relative in
+    /// Gamma for the paper's setup from d0 = 0.29 m outwards (checked by the convergence tests).
+    pub const fn converged() -> Self {
+        Self {
+            bar: BarRule {
+                length: AxisRule::new(10, 6),
+                width: AxisRule::new(1, 3),
+                height: AxisRule::new(1, 3),
+            },
+            detector: DetectorRule {
+                length: AxisRule::new(16, 6),
+                width: AxisRule::new(1, 3),
+                height: AxisRule::new(1, 3),
+            },
+            model: DetectorModel::Volume,
+            angles: 64,
+            half_turn_symmetry: true,
+        }
+    }
+
+    /// Detector nodes this resolution produces.
+    pub fn detector_nodes(&self) -> usize {
+        match self.model {
+            DetectorModel::Line => self.detector.length.points(),
+            DetectorModel::Volume => {
+                self.detector.length.points()
+                    * self.detector.width.points()
+                    * self.detector.height.points()
+            }
+        }
+    }
+
+    /// Checks every count and refuses work that would exhaust memory or run for hours.
+    pub fn validate(&self) -> Result<()> {
+        self.bar.length.validate("resolution.bar.length")?;
+        self.bar.width.validate("resolution.bar.width")?;
+        self.bar.height.validate("resolution.bar.height")?;
+        self.detector.length.validate("resolution.detector.length")?;
+        self.detector.width.validate("resolution.detector.width")?;
+        self.detector.height.validate("resolution.detector.height")?;
+        check_count("resolution.angles", self.angles, 2, MAX_ANGLES)?;
+        let bar_points = self.bar.points();
+        let nodes = self.detector_nodes();
+        if bar_points > MAX_BODY_POINTS {
+            return Err(Error::TooLarge {
+                what: "resolution.bar".into(),
+                estimate: format!("{bar_points} point masses per bar"),
+                limit: format!("{MAX_BODY_POINTS}"),
+            });
+        }
+        if nodes > MAX_DETECTOR_NODES {
+            return Err(Error::TooLarge {
+                what: "resolution.detector".into(),
+                estimate: format!("{nodes} nodes"),
+                limit: format!("{MAX_DETECTOR_NODES}"),
+            });
+        }
+        let interactions = bar_points as f64 * nodes as f64 * self.angles as f64;
+        if interactions > MAX_INTERACTIONS_PER_DISTANCE {
+            return Err(Error::TooLarge {
+                what: "resolution".into(),
+                estimate: format!("{interactions:.2e} interactions per bar and distance"),
+                limit: format!("{MAX_INTERACTIONS_PER_DISTANCE:.0e}"),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Self::converged()
+    }
+}

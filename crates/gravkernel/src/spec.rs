@@ -1,0 +1,232 @@
+//! The setup file: a TOML schema, its parser and its writer.
+//!
+//! The part of the schema listed in issue 2 is fixed so that files written today keep working;
+//! keys may be added, never renamed. Unknown keys are errors, so a typo never silently falls
+//! back to a default.
+
+use crate::beam::FreeFreeBeam;
+use crate::bodies::Bar;
+use crate::error::{Error, Result};
+use crate::setup::{Setup, G_CODATA_2018};
+use serde::{Deserialize, Serialize};
+
+/// `[detector]`: a free-free beam along x, bending along y. SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectorSpec {
+    /// Length along x, m.
+    pub length: f64,
+    /// Width along y (bending direction), m.
+    pub width: f64,
+    /// Height along z, m.
+    pub height: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Bending stiffness E I_z, Pa m^4 (give this or `youngs_modulus`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bending_stiffness: Option<f64>,
+    /// Young's modulus, Pa (give this or `bending_stiffness`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<f64>,
+    /// Quality factor of the first bending mode.
+    pub quality_factor: f64,
+    /// Measured first bending resonance, Hz (optional; else from the stiffness).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resonance_frequency: Option<f64>,
+}
+
+/// `[[bars]]`: one homogeneous cuboid transmitter bar, bar 1 first.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarSpec {
+    /// Length, m.
+    pub length: f64,
+    /// Width, m.
+    pub width: f64,
+    /// Height, m.
+    pub height: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Rotation centre along the detector axis (the detector spans 0..length), m.
+    pub x: f64,
+    /// Height offset of the rotation centre, m.
+    #[serde(default)]
+    pub z: f64,
+    /// Phase offset added to the bar's angle, degrees.
+    #[serde(default)]
+    pub phase_offset_deg: f64,
+}
+
+/// A whole setup file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetupSpec {
+    /// G, m^3 kg^-1 s^-2 (CODATA 2018 when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravitational_constant: Option<f64>,
+    /// The detector.
+    pub detector: DetectorSpec,
+    /// The bars.
+    pub bars: Vec<BarSpec>,
+}
+
+impl SetupSpec {
+    /// Parses a TOML document. Errors give the line, the table and serde's message (which
+    /// names the unknown or missing key), on one line.
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| {
+            let message = e.message().trim().replace('\n', " ");
+            match e.span() {
+                Some(span) => {
+                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                    let table = text
+                        .lines()
+                        .take(line)
+                        .filter(|l| l.trim_start().starts_with('['))
+                        .last()
+                        .map(|l| format!(" in {}", l.trim()))
+                        .unwrap_or_default();
+                    Error::SetupFile(format!("line {line}{table}: {message}"))
+                }
+                None => Error::SetupFile(message),
+            }
+        })
+    }
+
+    /// Writes the spec as TOML.
+    pub fn to_toml_string(&self) -> Result<String> {
+        toml::to_string(self).map_err(|e| Error::SetupFile(e.to_string()))
+    }
+
+    /// Turns the spec into a validated [`Setup`].
+    pub fn build(&self) -> Result<Setup> {
+        let d = &self.detector;
+        let bending_stiffness = match (d.bending_stiffness, d.youngs_modulus) {
+            (Some(ei), None) => ei,
+            (None, Some(e)) => {
+                crate::error::check_positive("detector.youngs_modulus", e, "Pa")?;
+                FreeFreeBeam::stiffness_from_youngs_modulus(e, d.width, d.height)
+            }
+            (Some(_), Some(_)) => {
+                return Err(Error::SetupFile(
+                    "[detector]: give bending_stiffness or youngs_modulus, not both".into(),
+                ))
+            }
+            (None, None) => {
+                return Err(Error::SetupFile(
+                    "[detector]: missing field `bending_stiffness` (or `youngs_modulus`)".into(),
+                ))
+            }
+        };
+        let setup = Setup {
+            detector: FreeFreeBeam {
+                length: d.length,
+                width: d.width,
+                height: d.height,
+                mass: d.mass,
+                bending_stiffness,
+                quality_factor: d.quality_factor,
+                resonance_frequency: d.resonance_frequency,
+            },
+            bars: self
+                .bars
+                .iter()
+                .map(|b| Bar {
+                    length: b.length,
+                    width: b.width,
+                    height: b.height,
+                    mass: b.mass,
+                    x: b.x,
+                    z: b.z,
+                    phase_offset: b.phase_offset_deg.to_radians(),
+                })
+                .collect(),
+            gravitational_constant: self.gravitational_constant.unwrap_or(G_CODATA_2018),
+        };
+        setup.validate()?;
+        Ok(setup)
+    }
+
+    /// The spec that describes `setup` (stiffness given as E I).
+    pub fn from_setup(setup: &Setup) -> Self {
+        let d = &setup.detector;
+        Self {
+            gravitational_constant: Some(setup.gravitational_constant),
+            detector: DetectorSpec {
+                length: d.length,
+                width: d.width,
+                height: d.height,
+                mass: d.mass,
+                bending_stiffness: Some(d.bending_stiffness),
+                youngs_modulus: None,
+                quality_factor: d.quality_factor,
+                resonance_frequency: d.resonance_frequency,
+            },
+            bars: setup
+                .bars
+                .iter()
+                .map(|b| BarSpec {
+                    length: b.length,
+                    width: b.width,
+                    height: b.height,
+                    mass: b.mass,
+                    x: b.x,
+                    z: b.z,
+                    phase_offset_deg: b.phase_offset.to_degrees(),
+                })
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ISSUE_EXAMPLE: &str = r#"
+[detector]
+length = 1.0
+width = 8.49e-3
+height = 16.97e-3
+mass = 0.6477
+bending_stiffness = 92.924
+quality_factor = 44819
+
+[[bars]]
+length = 0.49986
+width = 10.06e-3
+height = 10.06e-3
+mass = 0.9708
+x = 0.1
+"#;
+
+    #[test]
+    fn the_documented_example_parses() {
+        let spec = SetupSpec::from_toml_str(ISSUE_EXAMPLE).unwrap();
+        let setup = spec.build().unwrap();
+        assert_eq!(setup.bars.len(), 1);
+        assert_eq!(setup.bars[0].z, 0.0);
+        assert_eq!(setup.gravitational_constant, G_CODATA_2018);
+    }
+
+    #[test]
+    fn unknown_and_missing_keys_are_named() {
+        let typo = ISSUE_EXAMPLE.replace("mass = 0.9708", "mas = 0.9708");
+        let err = SetupSpec::from_toml_str(&typo).unwrap_err().to_string();
+        assert!(err.contains("mas") && err.contains("[[bars]]"), "{err}");
+        let missing = ISSUE_EXAMPLE.replace("quality_factor = 44819", "");
+        let err = SetupSpec::from_toml_str(&missing).unwrap_err().to_string();
+        assert!(err.contains("quality_factor"), "{err}");
+        let bad = ISSUE_EXAMPLE.replace("mass = 0.9708", "mass = -1.0");
+        let err = SetupSpec::from_toml_str(&bad).unwrap().build().unwrap_err();
+        assert!(err.to_string().contains("bars[0].mass"), "{err}");
+    }
+
+    #[test]
+    fn round_trip_through_toml() {
+        let spec = SetupSpec::from_setup(&Setup::paper());
+        let text = spec.to_toml_string().unwrap();
+        let back = SetupSpec::from_toml_str(&text).unwrap();
+        assert_eq!(back.build().unwrap(), Setup::paper());
+    }
+}

@@ -1,0 +1,183 @@
+//! The engine: per-bar angular series at each distance, their harmonics, and sweeps over d0.
+//!
+//! Data flow (DESIGN.md §4): bodies -> for each distance and bar, the modal force at each angle
+//! -> FFT -> per-bar coefficients. Configurations are superpositions of those coefficients, so
+//! each bar is computed once per distance and never once per configuration.
+
+use crate::bodies::PointCloud;
+use crate::configuration::Configuration;
+use crate::detector::DetectorNodes;
+use crate::error::{Error, Result};
+use crate::harmonics;
+use crate::kernel::{self, PackedNodes};
+use crate::resolution::Resolution;
+use crate::response::Response;
+use crate::setup::Setup;
+use nalgebra::Vector3;
+use num_complex::Complex64;
+use rayon::prelude::*;
+use std::ops::ControlFlow;
+
+/// A setup with its quadrature built once, ready to evaluate at any distance.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    setup: Setup,
+    resolution: Resolution,
+    nodes: PackedNodes,
+    clouds: Vec<PointCloud>,
+}
+
+/// Per-bar coefficients over a set of distances.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Distances d0, m.
+    pub distances: Vec<f64>,
+    /// `coefficients[i][k][n]`: distance i, bar k, harmonic n = 0 ..= angles/2, over the bar's
+    /// own angle (before the 90 deg start and the phase offset), N.
+    pub coefficients: Vec<Vec<Vec<Complex64>>>,
+}
+
+impl Engine {
+    /// Validates `setup` and `resolution` and builds the detector nodes and bar clouds.
+    pub fn new(setup: Setup, resolution: Resolution) -> Result<Self> {
+        setup.validate()?;
+        resolution.validate()?;
+        let nodes = DetectorNodes::new(&setup.detector, resolution.model, &resolution.detector)?;
+        let clouds = setup
+            .bars
+            .iter()
+            .map(|b| b.point_cloud(&resolution.bar))
+            .collect();
+        Ok(Self {
+            setup,
+            resolution,
+            nodes: PackedNodes::new(&nodes),
+            clouds,
+        })
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// The resolution.
+    pub fn resolution(&self) -> &Resolution {
+        &self.resolution
+    }
+
+    /// Number of harmonics stored per bar: 0 ..= angles / 2.
+    pub fn harmonics(&self) -> usize {
+        self.resolution.angles / 2 + 1
+    }
+
+    /// Modal force (N) of each bar at its own angles phi_j = 2 pi j / N, at distance `d0`:
+    /// `samples[k][j]`. A cuboid is symmetric under a half turn, so when
+    /// `half_turn_symmetry` is on and N is even only the first half turn is computed.
+    pub fn angular_samples(&self, d0: f64) -> Result<Vec<Vec<f64>>> {
+        self.setup.check_distance(d0)?;
+        let n = self.resolution.angles;
+        let computed = if self.resolution.half_turn_symmetry && n % 2 == 0 {
+            n / 2
+        } else {
+            n
+        };
+        let tasks: Vec<(usize, usize)> = (0..self.clouds.len())
+            .flat_map(|k| (0..computed).map(move |j| (k, j)))
+            .collect();
+        let g = self.setup.gravitational_constant;
+        let values: Vec<f64> = tasks
+            .par_iter()
+            .map_init(PointCloud::default, |placed, &(k, j)| {
+                let bar = &self.setup.bars[k];
+                let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+                self.clouds[k].place_into(angle, Vector3::new(bar.x, d0, bar.z), placed);
+                g * kernel::modal_sum(&self.nodes, placed)
+            })
+            .collect();
+        let samples = values
+            .chunks(computed)
+            .map(|half| (0..n).map(|j| half[j % computed]).collect())
+            .collect();
+        Ok(samples)
+    }
+
+    /// Coefficients `[k][n]` of each bar's modal force over its own angle at `d0`.
+    pub fn bar_coefficients(&self, d0: f64) -> Result<Vec<Vec<Complex64>>> {
+        self.angular_samples(d0)?
+            .iter()
+            .map(|s| harmonics::coefficients(s))
+            .collect()
+    }
+
+    /// Per-bar coefficients at every distance. `progress(done, total)` runs on the calling
+    /// thread after each distance; returning `ControlFlow::Break` stops with
+    /// [`Error::Interrupted`].
+    pub fn sweep(
+        &self,
+        distances: &[f64],
+        mut progress: impl FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> Result<Sweep> {
+        for &d0 in distances {
+            self.setup.check_distance(d0)?;
+        }
+        let mut coefficients = Vec::with_capacity(distances.len());
+        for (i, &d0) in distances.iter().enumerate() {
+            coefficients.push(self.bar_coefficients(d0)?);
+            if progress(i + 1, distances.len()).is_break() {
+                return Err(Error::Interrupted);
+            }
+        }
+        Ok(Sweep {
+            distances: distances.to_vec(),
+            coefficients,
+        })
+    }
+}
+
+impl Sweep {
+    /// Total coefficient c_n of `config` at distance index `i`, using the bars' phase offsets.
+    pub fn configuration_coefficient(
+        &self,
+        setup: &Setup,
+        config: &Configuration,
+        i: usize,
+        n: usize,
+    ) -> Result<Complex64> {
+        let per_bar = self.coefficients.get(i).ok_or_else(|| Error::OutOfRange {
+            field: "distance index".into(),
+            value: i as f64,
+            allowed: format!("below {}", self.distances.len()),
+        })?;
+        let a: Vec<Complex64> = per_bar
+            .iter()
+            .map(|c| {
+                c.get(n).copied().ok_or_else(|| Error::OutOfRange {
+                    field: "harmonic".into(),
+                    value: n as f64,
+                    allowed: format!("at most {} (half the angle samples)", c.len() - 1),
+                })
+            })
+            .collect::<Result<_>>()?;
+        if config.directions().len() != a.len() {
+            return Err(Error::UnknownConfiguration {
+                name: config.to_string(),
+                reason: format!("the setup has {} bar(s)", a.len()),
+            });
+        }
+        let offsets: Vec<f64> = setup.bars.iter().map(|b| b.phase_offset).collect();
+        Ok(config.combine(n, &a, &offsets))
+    }
+
+    /// The detector response to harmonic `n >= 1` of `config` at distance index `i`.
+    pub fn response(
+        &self,
+        setup: &Setup,
+        config: &Configuration,
+        i: usize,
+        n: usize,
+    ) -> Result<Response> {
+        let c = self.configuration_coefficient(setup, config, i, n)?;
+        Response::new(&setup.detector, setup.gravitational_constant, n, c)
+    }
+}

@@ -1,0 +1,1 @@
+//! Physics tests of gravkernel (filled in below).
