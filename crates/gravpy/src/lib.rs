@@ -1,1 +1,142 @@
+//! `gravpy._gravpy`: the pyo3 extension. Conversions only; the physics lives in gravkernel.
 
+mod compute;
+mod convert;
+mod errors;
+
+use convert::{resolution_from_py, setup_from_py, to_py};
+use errors::{conversion_error, KernelError};
+use gravkernel::{Resolution, Setup, SetupSpec};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use pythonize::depythonize;
+
+/// The paper's setup (Table S1, Sec. 3) as a setup dict.
+#[pyfunction]
+fn paper_setup(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    to_py(py, &SetupSpec::from_setup(&Setup::paper()))
+}
+
+/// Parses a TOML setup file's text and validates it; returns the setup dict.
+#[pyfunction]
+fn parse_setup<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    let spec = SetupSpec::from_toml_str(text).map_err(KernelError)?;
+    spec.build().map_err(KernelError)?;
+    to_py(py, &spec)
+}
+
+/// Validates a setup dict; raises `ValueError` naming the field.
+#[pyfunction]
+fn validate_setup(setup: &Bound<'_, PyAny>) -> PyResult<()> {
+    setup_from_py(setup).map(|_| ())
+}
+
+/// The setup dict written as TOML.
+#[pyfunction]
+fn setup_to_toml(setup: &Bound<'_, PyAny>) -> PyResult<String> {
+    let spec: SetupSpec = depythonize(setup).map_err(|e| conversion_error("setup", e))?;
+    spec.build().map_err(KernelError)?;
+    Ok(spec.to_toml_string().map_err(KernelError)?)
+}
+
+/// Raises `ValueError` if any bar would hit the detector at `d0` (m).
+#[pyfunction]
+fn check_distance(setup: &Bound<'_, PyAny>, d0: f64) -> PyResult<()> {
+    Ok(setup_from_py(setup)?
+        .check_distance(d0)
+        .map_err(KernelError)?)
+}
+
+/// Smallest d0 (m) at which each bar clears the detector.
+#[pyfunction]
+fn min_distances(setup: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let setup = setup_from_py(setup)?;
+    Ok((0..setup.bars.len())
+        .map(|i| setup.min_distance(i))
+        .collect())
+}
+
+/// The paper's resolution (App. B: 396 points per bar, 64 angles, 576 3D detector nodes).
+#[pyfunction]
+fn paper_resolution(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    to_py(py, &Resolution::paper())
+}
+
+/// The default resolution, converged to better than 1e-4 in Gamma.
+#[pyfunction]
+fn default_resolution(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    to_py(py, &Resolution::converged())
+}
+
+/// Validates a resolution dict.
+#[pyfunction]
+fn validate_resolution(resolution: &Bound<'_, PyAny>) -> PyResult<()> {
+    resolution_from_py(resolution).map(|_| ())
+}
+
+/// The configuration names for `bars` bars, in the paper's order.
+#[pyfunction]
+fn configuration_names(bars: usize) -> Vec<String> {
+    gravkernel::all_names(bars)
+}
+
+/// Derived detector properties of a setup: angular frequency (used and model), modal mass,
+/// linear density, time constant.
+#[pyfunction]
+fn detector_properties<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = setup_from_py(setup)?.detector;
+    let out = PyDict::new(py);
+    out.set_item("angular_frequency", d.angular_frequency())?;
+    out.set_item("model_angular_frequency", d.model_angular_frequency())?;
+    out.set_item("modal_mass", d.modal_mass())?;
+    out.set_item("linear_density", d.linear_density())?;
+    out.set_item("time_constant", d.time_constant())?;
+    Ok(out)
+}
+
+/// Gravitational-wave power (W) of bar `bar` turning at `omega` (rad/s), paper App. C.
+#[pyfunction]
+fn gravitational_wave_power(setup: &Bound<'_, PyAny>, bar: usize, omega: f64) -> PyResult<f64> {
+    let setup = setup_from_py(setup)?;
+    let b = setup.bars.get(bar).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "bar = {bar} is not allowed: the setup has {} bar(s), numbered from 0",
+            setup.bars.len()
+        ))
+    })?;
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "omega = {omega} is not allowed: it must be finite and > 0 rad/s"
+        )));
+    }
+    Ok(gravkernel::gravitational_wave_power(
+        b,
+        omega,
+        setup.gravitational_constant,
+    ))
+}
+
+/// The extension module.
+#[pymodule]
+fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("G_CODATA_2018", gravkernel::G_CODATA_2018)?;
+    m.add_function(wrap_pyfunction!(paper_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(setup_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(check_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(min_distances, m)?)?;
+    m.add_function(wrap_pyfunction!(paper_resolution, m)?)?;
+    m.add_function(wrap_pyfunction!(default_resolution, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_resolution, m)?)?;
+    m.add_function(wrap_pyfunction!(configuration_names, m)?)?;
+    m.add_function(wrap_pyfunction!(detector_properties, m)?)?;
+    m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
+    m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
+    Ok(())
+}

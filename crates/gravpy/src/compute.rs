@@ -1,0 +1,151 @@
+//! The computations exposed to Python. Each releases the GIL for the whole computation, runs on
+//! a pool of the requested size, and checks for Ctrl-C between distances.
+
+use crate::convert::{resolution_from_py, setup_from_py};
+use crate::errors::{no_panic, KernelError};
+use gravkernel::parallel::with_threads;
+use gravkernel::{Complex64, Configuration, Engine, Error, Response};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Per-bar coefficients and the detector response for every configuration, harmonic and d0.
+///
+/// Returns a dict of arrays: `bar_coefficients` (distance, bar, n = 0..angles/2), and, with
+/// shape (configuration, harmonic, distance): `coefficient`, `gamma`, `velocity` (complex),
+/// `force_amplitude`, `force_phase`, `displacement_amplitude`, `power` (real); and
+/// `static_force` (configuration, distance): the n = 0 modal force of the turning bars, N.
+#[pyfunction]
+#[pyo3(signature = (setup, d0, resolution, configs, harmonics, threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyAny>,
+    d0: PyReadonlyArray1<'py, f64>,
+    resolution: &Bound<'py, PyAny>,
+    configs: Vec<String>,
+    harmonics: Vec<usize>,
+    threads: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = setup_from_py(setup)?;
+    let resolution = resolution_from_py(resolution)?;
+    let distances = d0.as_slice()?.to_vec();
+    let configs: Vec<Configuration> = configs
+        .iter()
+        .map(|c| Configuration::parse(c, setup.bars.len()))
+        .collect::<Result<_, _>>()
+        .map_err(KernelError)?;
+    let max_n = resolution.angles / 2;
+    if let Some(&n) = harmonics.iter().find(|&&n| n == 0 || n > max_n) {
+        return Err(KernelError(Error::OutOfRange {
+            field: "harmonic".into(),
+            value: n as f64,
+            allowed: format!("an integer from 1 to {max_n} (half the angle samples)"),
+        })
+        .into());
+    }
+    for &d in &distances {
+        setup.check_distance(d).map_err(KernelError)?;
+    }
+    let engine = Engine::new(setup.clone(), resolution).map_err(KernelError)?;
+
+    // Distance by distance: the GIL is released for the work and taken back briefly between
+    // distances to report progress and notice Ctrl-C.
+    let mut per_distance = Vec::with_capacity(distances.len());
+    for (i, &d) in distances.iter().enumerate() {
+        let coefficients = py.detach(|| {
+            no_panic(|| {
+                with_threads(threads, || engine.bar_coefficients(d))
+                    .and_then(|r| r)
+                    .map_err(|e| KernelError(e).into())
+            })
+        })?;
+        per_distance.push(coefficients);
+        py.check_signals()?;
+        if let Some(callback) = &progress {
+            callback.call1((i + 1, distances.len()))?;
+        }
+    }
+    let sweep = gravkernel::Sweep {
+        distances: distances.clone(),
+        coefficients: per_distance,
+    };
+
+    let (nc, nh, nd) = (configs.len(), harmonics.len(), distances.len());
+    let mut responses: Vec<Response> = Vec::with_capacity(nc * nh * nd);
+    for config in &configs {
+        for &n in &harmonics {
+            for i in 0..nd {
+                responses.push(sweep.response(&setup, config, i, n).map_err(KernelError)?);
+            }
+        }
+    }
+    let mut static_force = Vec::with_capacity(nc * nd);
+    for config in &configs {
+        for i in 0..nd {
+            let c0 = sweep
+                .configuration_coefficient(&setup, config, i, 0)
+                .map_err(KernelError)?;
+            static_force.push(c0.re);
+        }
+    }
+    let shape = [nc, nh, nd];
+    let complex = |f: fn(&Response) -> Complex64| -> PyResult<Bound<'py, PyArray3<Complex64>>> {
+        Ok(PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)?)
+    };
+    let real = |f: fn(&Response) -> f64| -> PyResult<Bound<'py, PyArray3<f64>>> {
+        Ok(PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)?)
+    };
+    let out = PyDict::new(py);
+    let bars = setup.bars.len();
+    let nall = max_n + 1;
+    let flat: Vec<Complex64> = sweep
+        .coefficients
+        .iter()
+        .flat_map(|per_bar| per_bar.iter().flat_map(|c| c.iter().copied()))
+        .collect();
+    out.set_item(
+        "bar_coefficients",
+        PyArray1::from_vec(py, flat).reshape([nd, bars, nall])?,
+    )?;
+    out.set_item(
+        "static_force",
+        PyArray1::from_vec(py, static_force).reshape([nc, nd])?,
+    )?;
+    out.set_item("coefficient", complex(|r| r.coefficient)?)?;
+    out.set_item("gamma", complex(|r| r.gamma)?)?;
+    out.set_item("velocity", complex(|r| r.velocity)?)?;
+    out.set_item("force_amplitude", real(|r| r.force_amplitude)?)?;
+    out.set_item("force_phase", real(|r| r.force_phase)?)?;
+    out.set_item("displacement_amplitude", real(|r| r.displacement_amplitude)?)?;
+    out.set_item("power", real(|r| r.power)?)?;
+    Ok(out)
+}
+
+/// Modal force (N) of each bar over its own angle phi_j = 2 pi j / N at `d0`: shape (bar, N).
+#[pyfunction]
+#[pyo3(signature = (setup, d0, resolution, threads=None))]
+pub fn angular_samples<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyAny>,
+    d0: f64,
+    resolution: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let setup = setup_from_py(setup)?;
+    let resolution = resolution_from_py(resolution)?;
+    let engine = Engine::new(setup, resolution).map_err(KernelError)?;
+    let samples = py.detach(|| {
+        no_panic(|| {
+            with_threads(threads, || engine.angular_samples(d0))
+                .and_then(|r| r)
+                .map_err(|e| KernelError(e).into())
+        })
+    })?;
+    Ok(PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))?)
+}
+
+fn conversion_error_shape(e: &numpy::FromVecError) -> PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err(format!("internal shape error: {e}"))
+}

@@ -1,0 +1,52 @@
+"""gravpy: dynamic Newtonian gravity between rotating bodies and a resonant detector.
+
+A fast, exact engine (Rust, ``gravkernel``) for the theory of Brack et al., *Dynamic
+gravitational excitation of structural resonances in the hertz regime using two rotating bars*.
+Conventions: ``DESIGN.md`` (x along the detector, y towards the transmitters, CCW angles from +x,
+both bars pointing at the detector at t = 0, |F_n| = 2 |c_n|). All quantities are SI.
+
+>>> import gravpy
+>>> rows = gravpy.table2()                       # the paper's Table 2
+>>> r = gravpy.sweep(d0=[0.3, 0.4], configs=["CW-CCW"], harmonics=[2])
+>>> abs(r.velocity[0, 0, 0]) > 1e-8
+True
+"""
+
+from ._gravpy import G_CODATA_2018, __version__
+from .fits import PowerLawFit, fit_power_law, interpolate_phase
+from .paper import (
+    PAPER_TABLE2,
+    TABLE2_DISTANCES,
+    SpectrumLine,
+    Table2Row,
+    gravitational_wave_power,
+    spectrum,
+    table2,
+)
+from .resolution import AxisRule, Resolution
+from .setups import Bar, Detector, Setup, load_setup, paper_setup
+from .sweep import SweepResult, sweep
+
+__all__ = [
+    "__version__",
+    "G_CODATA_2018",
+    "Bar",
+    "Detector",
+    "Setup",
+    "paper_setup",
+    "load_setup",
+    "AxisRule",
+    "Resolution",
+    "SweepResult",
+    "sweep",
+    "PowerLawFit",
+    "fit_power_law",
+    "interpolate_phase",
+    "PAPER_TABLE2",
+    "TABLE2_DISTANCES",
+    "Table2Row",
+    "table2",
+    "SpectrumLine",
+    "spectrum",
+    "gravitational_wave_power",
+]

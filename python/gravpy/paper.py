@@ -1,0 +1,130 @@
+"""The paper's derived results: Table 2, the harmonic spectrum (Fig. 2a) and the energy
+comparison of App. C."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _gravpy
+from .fits import FitMethod, fit_power_law
+from .resolution import Resolution
+from .setups import Setup, paper_setup
+from .sweep import sweep
+
+__all__ = [
+    "TABLE2_DISTANCES",
+    "PAPER_TABLE2",
+    "Table2Row",
+    "table2",
+    "SpectrumLine",
+    "spectrum",
+    "gravitational_wave_power",
+]
+
+#: Distances of the Table 2 fit: 300 to 600 mm in 10 mm steps (the paper: "between 300 and
+#: 600 mm"; its exact grid is not given).
+TABLE2_DISTANCES: npt.NDArray[np.float64] = np.round(np.linspace(0.300, 0.600, 31), 12)
+
+#: The paper's Table 2 exponents a, by (configuration, harmonic); single-bar values apply to
+#: every single-bar configuration.
+PAPER_TABLE2: dict[tuple[str, int], float] = {
+    **{(c, 2): a for c, a in [("CCW-CW", 4.35), ("CW-CCW", 4.35), ("CCW-CCW", 4.65), ("CW-CW", 4.65)]},
+    **{(c, 4): a for c, a in [("CCW-CW", 5.83), ("CW-CCW", 5.83), ("CCW-CCW", 5.78), ("CW-CW", 5.78)]},
+    **{(c, 2): 4.35 for c in ["CCW-off", "CW-off", "off-CCW", "off-CW"]},
+    **{(c, 4): 5.83 for c in ["CCW-off", "CW-off", "off-CCW", "off-CW"]},
+}
+
+
+@dataclass(frozen=True)
+class Table2Row:
+    """One cell of Table 2: the power law |Gamma| = gamma / d0^exponent."""
+
+    config: str
+    harmonic: int
+    exponent: float
+    gamma: float
+    r2: float
+
+
+def table2(
+    setup: Optional[Setup] = None,
+    *,
+    d0: Optional[npt.ArrayLike] = None,
+    resolution: Optional[Resolution] = None,
+    configs: Optional[Sequence[str]] = None,
+    harmonics: Sequence[int] = (2, 4),
+    method: FitMethod = "nonlinear",
+    threads: Optional[int] = None,
+    progress: bool = False,
+) -> list[Table2Row]:
+    """Power-law fits of |Gamma| over d0 for every configuration and harmonic (Table 2).
+
+    Each bar is computed once per distance; all configurations come from superposition.
+    """
+    distances = TABLE2_DISTANCES if d0 is None else np.asarray(d0, dtype=float)
+    result = sweep(
+        setup if setup is not None else paper_setup(),
+        distances,
+        configs=configs,
+        harmonics=harmonics,
+        resolution=resolution,
+        threads=threads,
+        progress=progress,
+    )
+    rows = []
+    for i, config in enumerate(result.configs):
+        for j, n in enumerate(result.harmonics.tolist()):
+            fit = fit_power_law(result.d0, np.abs(result.gamma[i, j]), method=method)
+            rows.append(Table2Row(config, n, fit.exponent, fit.gamma, fit.r2))
+    return rows
+
+
+@dataclass(frozen=True)
+class SpectrumLine:
+    """Harmonic n of the modal force: amplitude |F_n| (N) and its ratio to the static |F_0|."""
+
+    harmonic: int
+    amplitude: float
+    ratio: float
+
+
+def spectrum(
+    setup: Optional[Setup] = None,
+    d0: float = 0.3,
+    config: str = "CCW-CW",
+    *,
+    max_harmonic: int = 16,
+    resolution: Optional[Resolution] = None,
+    threads: Optional[int] = None,
+) -> list[SpectrumLine]:
+    """Amplitudes of harmonics 0..max_harmonic and their ratio to the static value (Fig. 2a)."""
+    result = sweep(
+        setup,
+        [d0],
+        configs=[config],
+        harmonics=range(1, max_harmonic + 1),
+        resolution=resolution,
+        threads=threads,
+    )
+    static = abs(float(result.static_force[0, 0]))
+    lines = [SpectrumLine(0, static, 1.0)]
+    for j, n in enumerate(result.harmonics.tolist()):
+        amp = float(result.force_amplitude[0, j, 0])
+        lines.append(SpectrumLine(n, amp, amp / static))
+    return lines
+
+
+def gravitational_wave_power(
+    setup: Optional[Setup] = None, bar: int = 0, omega: Optional[float] = None
+) -> float:
+    """GW luminosity 32/5 G/c^5 Omega^6 I_z^2 of one bar (paper App. C, Eq. 5), W.
+
+    ``omega`` defaults to half the detector's resonance, the paper's n = 2 excitation.
+    """
+    s = setup if setup is not None else paper_setup()
+    w = omega if omega is not None else 0.5 * s.angular_frequency
+    return _gravpy.gravitational_wave_power(s.to_dict(), bar, float(w))

@@ -1,0 +1,132 @@
+"""Numerical resolution: how finely bars, detector and the turn are sampled."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from . import _gravpy
+
+__all__ = ["AxisRule", "Resolution", "RESOLUTION_AXES"]
+
+#: The names :meth:`Resolution.refined` accepts.
+RESOLUTION_AXES = (
+    "bar_length",
+    "bar_width",
+    "bar_height",
+    "detector_length",
+    "detector_width",
+    "detector_height",
+    "angles",
+)
+
+
+@dataclass(frozen=True)
+class AxisRule:
+    """Composite Gauss-Legendre rule: ``cells`` equal cells, ``order`` points each
+    (``order = 1`` is the midpoint rule of equal cells)."""
+
+    cells: int
+    order: int
+
+    @property
+    def points(self) -> int:
+        """Points the rule places."""
+        return self.cells * self.order
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Everything that sets the numerical error of a computation.
+
+    Use :meth:`default` (converged to better than 1e-4 relative in Gamma) or :meth:`paper`
+    (the paper's 396 bar elements and 64 angles, App. B).
+    """
+
+    bar_length: AxisRule
+    bar_width: AxisRule
+    bar_height: AxisRule
+    detector_length: AxisRule
+    detector_width: AxisRule
+    detector_height: AxisRule
+    model: Literal["1d", "3d"] = "3d"
+    angles: int = 64
+    half_turn_symmetry: bool = True
+
+    def __post_init__(self) -> None:
+        _gravpy.validate_resolution(self.to_dict())
+
+    @classmethod
+    def default(cls) -> "Resolution":
+        """The converged default."""
+        return cls.from_dict(_gravpy.default_resolution())
+
+    @classmethod
+    def paper(cls) -> "Resolution":
+        """The paper's resolution: 99 x 2 x 2 equal bar cells, 64 angles, 576 3D nodes."""
+        return cls.from_dict(_gravpy.paper_resolution())
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Resolution":
+        """From the nested dict form used by the extension."""
+        bar, det = data["bar"], data["detector"]
+        return cls(
+            bar_length=AxisRule(**bar["length"]),
+            bar_width=AxisRule(**bar["width"]),
+            bar_height=AxisRule(**bar["height"]),
+            detector_length=AxisRule(**det["length"]),
+            detector_width=AxisRule(**det["width"]),
+            detector_height=AxisRule(**det["height"]),
+            model=data["model"],
+            angles=data["angles"],
+            half_turn_symmetry=data["half_turn_symmetry"],
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The nested dict form used by the extension."""
+        rule = dataclasses.asdict
+        return {
+            "bar": {
+                "length": rule(self.bar_length),
+                "width": rule(self.bar_width),
+                "height": rule(self.bar_height),
+            },
+            "detector": {
+                "length": rule(self.detector_length),
+                "width": rule(self.detector_width),
+                "height": rule(self.detector_height),
+            },
+            "model": self.model,
+            "angles": self.angles,
+            "half_turn_symmetry": self.half_turn_symmetry,
+        }
+
+    def replace(self, **changes: Any) -> "Resolution":
+        """A copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+    def refined(self, axis: str, factor: int = 2) -> "Resolution":
+        """A copy with one axis ``factor`` times finer (more cells, or more angles)."""
+        if axis == "angles":
+            return self.replace(angles=self.angles * factor)
+        if axis not in RESOLUTION_AXES:
+            raise ValueError(f"axis = {axis!r} is not allowed: it must be one of {RESOLUTION_AXES}")
+        rule: AxisRule = getattr(self, axis)
+        return self.replace(**{axis: AxisRule(rule.cells * factor, rule.order)})
+
+    @property
+    def bar_points(self) -> int:
+        """Point masses per bar."""
+        return self.bar_length.points * self.bar_width.points * self.bar_height.points
+
+    @property
+    def detector_nodes(self) -> int:
+        """Detector quadrature nodes."""
+        if self.model == "1d":
+            return self.detector_length.points
+        return (
+            self.detector_length.points
+            * self.detector_width.points
+            * self.detector_height.points
+        )

@@ -1,0 +1,170 @@
+"""Setups: the detector beam, the transmitter bars and G, in SI units.
+
+The setup file schema (TOML) is defined and validated in gravkernel (``spec.rs``); these
+dataclasses mirror it one to one, and every construction is validated there, so a bad value
+raises ``ValueError`` naming the field (e.g. ``bars[0].mass``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Optional, Union
+
+from . import _gravpy
+
+__all__ = ["Detector", "Bar", "Setup", "paper_setup", "load_setup"]
+
+
+@dataclass(frozen=True)
+class Detector:
+    """A free-free beam along x, bending along y (DESIGN.md §1, §2.3).
+
+    Parameters
+    ----------
+    length, width, height : float
+        Size along x, y (the bending direction) and z, m.
+    mass : float
+        Mass, kg.
+    quality_factor : float
+        Q of the first bending mode.
+    bending_stiffness : float, optional
+        E I_z, Pa m^4. Give this or ``youngs_modulus``.
+    youngs_modulus : float, optional
+        Young's modulus, Pa.
+    resonance_frequency : float, optional
+        Measured first bending resonance, Hz; when absent it follows from the stiffness.
+    """
+
+    length: float
+    width: float
+    height: float
+    mass: float
+    quality_factor: float
+    bending_stiffness: Optional[float] = None
+    youngs_modulus: Optional[float] = None
+    resonance_frequency: Optional[float] = None
+
+
+@dataclass(frozen=True)
+class Bar:
+    """A homogeneous cuboid bar turning about the vertical axis through its centre.
+
+    Parameters
+    ----------
+    length, width, height : float
+        Size, m (length along the bar's own axis, height along z).
+    mass : float
+        Mass, kg.
+    x : float
+        Rotation centre along the detector axis (the detector spans 0..length), m.
+    z : float
+        Height offset of the rotation centre, m.
+    phase_offset_deg : float
+        Offset added to the bar's angle, degrees (the paper's "bar angle difference").
+    """
+
+    length: float
+    width: float
+    height: float
+    mass: float
+    x: float
+    z: float = 0.0
+    phase_offset_deg: float = 0.0
+
+
+@dataclass(frozen=True)
+class Setup:
+    """A detector, its transmitter bars (bar 1 first) and the gravitational constant.
+
+    The distance d0 between the detector axis and the rotation centres is not part of a
+    setup: sweeps vary it. Construction validates every field (``ValueError`` names it).
+    """
+
+    detector: Detector
+    bars: tuple[Bar, ...]
+    gravitational_constant: float = _gravpy.G_CODATA_2018
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "bars", tuple(self.bars))
+        _gravpy.validate_setup(self.to_dict())
+
+    def to_dict(self) -> dict[str, Any]:
+        """The setup in the setup-file schema (``None`` fields left out)."""
+        detector = {k: v for k, v in dataclasses.asdict(self.detector).items() if v is not None}
+        return {
+            "gravitational_constant": self.gravitational_constant,
+            "detector": detector,
+            "bars": [dataclasses.asdict(b) for b in self.bars],
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Setup":
+        """A setup from its dict form; unknown keys raise ``ValueError``."""
+        _gravpy.validate_setup(data)
+        return cls(
+            detector=Detector(**data["detector"]),
+            bars=tuple(Bar(**b) for b in data["bars"]),
+            gravitational_constant=data.get("gravitational_constant", _gravpy.G_CODATA_2018),
+        )
+
+    @classmethod
+    def from_toml(cls, text: str) -> "Setup":
+        """A setup from the text of a TOML setup file."""
+        return cls.from_dict(_gravpy.parse_setup(text))
+
+    def to_toml(self) -> str:
+        """The setup as a TOML setup file."""
+        return _gravpy.setup_to_toml(self.to_dict())
+
+    def replace(self, **changes: Any) -> "Setup":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def min_distances(self) -> list[float]:
+        """Smallest d0 (m) at which each bar clears the detector over a full turn."""
+        return _gravpy.min_distances(self.to_dict())
+
+    def check_distance(self, d0: float) -> None:
+        """Raise ``ValueError`` if a bar would hit the detector at ``d0`` (m)."""
+        _gravpy.check_distance(self.to_dict(), float(d0))
+
+    @property
+    def angular_frequency(self) -> float:
+        """First bending resonance omega0 used for the response, rad/s."""
+        return _gravpy.detector_properties(self.to_dict())["angular_frequency"]
+
+    @property
+    def modal_mass(self) -> float:
+        """Modal mass m* = M_d / 4 of the first bending mode, kg."""
+        return _gravpy.detector_properties(self.to_dict())["modal_mass"]
+
+    @property
+    def time_constant(self) -> float:
+        """Detector time constant tau = 2 Q / omega0, s."""
+        return _gravpy.detector_properties(self.to_dict())["time_constant"]
+
+    def configuration_names(self) -> list[str]:
+        """Every rotation configuration of this setup, in the paper's order."""
+        return _gravpy.configuration_names(len(self.bars))
+
+
+def paper_setup() -> Setup:
+    """The paper's setup: Table S1 and Sec. 3 (x0 = 800 mm, Q = 44819, f0 = 42.650759 Hz)."""
+    return Setup.from_dict(_gravpy.paper_setup())
+
+
+def load_setup(path: Union[str, Path]) -> Setup:
+    """Read a TOML setup file. Errors name the line and the key."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ValueError(f"setup file {p}: cannot read it ({e.strerror or e})") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"setup file {p}: not UTF-8 text") from None
+    try:
+        return Setup.from_toml(text)
+    except ValueError as e:
+        raise ValueError(f"{p}: {e}") from None

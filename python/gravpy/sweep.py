@@ -1,0 +1,196 @@
+"""Sweeps over the distance d0: per-bar harmonics once per distance, every configuration from
+them by superposition (DESIGN.md §2.5), and the detector response (§2.6)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Iterable, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _gravpy
+from .resolution import Resolution
+from .setups import Setup, paper_setup
+
+__all__ = ["SweepResult", "sweep"]
+
+FloatArray = npt.NDArray[np.float64]
+ComplexArray = npt.NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Results on the grid (configuration, harmonic, distance).
+
+    Attributes
+    ----------
+    setup, resolution
+        What produced the result.
+    configs : tuple of str
+        Configuration names (axis 0).
+    harmonics : ndarray of int
+        Harmonics n (axis 1); the bars turn at Omega = omega0 / n.
+    d0 : ndarray
+        Distances, m (axis 2).
+    coefficient : complex ndarray
+        c_n of the total modal force, N (F(t) = ... + 2|c_n| cos(n Omega t + arg c_n)).
+    gamma : complex ndarray
+        Gamma = 2 c_n / (G m*), kg/m^2 (paper Eq. 2).
+    velocity : complex ndarray
+        Bending velocity at resonance v_b0 = G Q Gamma / omega0, m/s.
+    force_amplitude, force_phase : ndarray
+        |F_n| (N) and arg c_n (rad).
+    displacement_amplitude, power : ndarray
+        |v_b0| / omega0 (m) and Q |F_n|^2 / (2 m* omega0) (W).
+    static_force : ndarray
+        (configuration, distance): the n = 0 modal force of the turning bars, N.
+    bar_coefficients : complex ndarray
+        (distance, bar, n = 0..angles/2): each bar's coefficients over its own angle.
+    """
+
+    setup: Setup
+    resolution: Resolution
+    configs: tuple[str, ...]
+    harmonics: npt.NDArray[np.int64]
+    d0: FloatArray
+    coefficient: ComplexArray
+    gamma: ComplexArray
+    velocity: ComplexArray
+    force_amplitude: FloatArray
+    force_phase: FloatArray
+    displacement_amplitude: FloatArray
+    power: FloatArray
+    static_force: FloatArray
+    bar_coefficients: ComplexArray
+
+    def index(self, config: str, harmonic: int) -> tuple[int, int]:
+        """Axis-0 and axis-1 indices of ``config`` and ``harmonic``."""
+        try:
+            i = self.configs.index(config)
+        except ValueError:
+            raise ValueError(
+                f"config = {config!r} is not in this result: it has {list(self.configs)}"
+            ) from None
+        matches = np.flatnonzero(self.harmonics == harmonic)
+        if matches.size == 0:
+            raise ValueError(
+                f"harmonic = {harmonic} is not in this result: it has {self.harmonics.tolist()}"
+            )
+        return i, int(matches[0])
+
+    def select(self, name: str, config: str, harmonic: int) -> npt.NDArray[Any]:
+        """One field (e.g. ``"gamma"``) as a function of d0 for one configuration and harmonic."""
+        i, j = self.index(config, harmonic)
+        values: npt.NDArray[Any] = getattr(self, name)
+        return values[i, j]
+
+    def records(self) -> list[dict[str, Any]]:
+        """One dict per (configuration, harmonic, distance), with the CLI's ``force`` keys."""
+        rows = []
+        for i, config in enumerate(self.configs):
+            for j, n in enumerate(self.harmonics.tolist()):
+                for k, d in enumerate(self.d0.tolist()):
+                    g = complex(self.gamma[i, j, k])
+                    rows.append(
+                        {
+                            "config": config,
+                            "harmonic": n,
+                            "d0": d,
+                            "force_amplitude": float(self.force_amplitude[i, j, k]),
+                            "force_phase_deg": float(np.degrees(self.force_phase[i, j, k])),
+                            "gamma_abs": abs(g),
+                            "gamma_phase_deg": float(np.degrees(np.angle(g))),
+                            "velocity_amplitude": float(abs(self.velocity[i, j, k])),
+                            "displacement_amplitude": float(self.displacement_amplitude[i, j, k]),
+                            "power": float(self.power[i, j, k]),
+                        }
+                    )
+        return rows
+
+
+def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
+    arr = np.atleast_1d(np.asarray(d0, dtype=np.float64))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def sweep(
+    setup: Optional[Setup] = None,
+    d0: Union[float, Sequence[float], FloatArray] = 0.3,
+    *,
+    configs: Optional[Sequence[str]] = None,
+    harmonics: Sequence[int] = (2, 4),
+    resolution: Optional[Resolution] = None,
+    threads: Optional[int] = None,
+    progress: bool = False,
+) -> SweepResult:
+    """Compute the modal force harmonics and detector response over distances d0.
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The experiment; the paper's setup when omitted.
+    d0 : float or sequence of float
+        Distances between the detector axis and the rotation centres, m.
+    configs : sequence of str, optional
+        Configuration names such as ``"CCW-CW"``; all of the setup's when omitted.
+    harmonics : sequence of int
+        Harmonics n >= 1 to report.
+    resolution : Resolution, optional
+        Numerical resolution; :meth:`Resolution.default` when omitted.
+    threads : int, optional
+        Worker threads (default: all cores). Results do not depend on it.
+    progress : bool
+        Show a tqdm progress bar over the distances.
+
+    Returns
+    -------
+    SweepResult
+    """
+    setup = setup if setup is not None else paper_setup()
+    resolution = resolution if resolution is not None else Resolution.default()
+    distances = _as_distances(d0)
+    names = list(configs) if configs is not None else setup.configuration_names()
+    harmonic_list = [int(n) for n in harmonics]
+    callback = None
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=distances.size, desc="gravpy sweep", unit="d0", leave=False)
+
+        def callback(done: int, total: int) -> None:
+            assert bar is not None
+            bar.update(done - bar.n)
+
+    try:
+        raw = _gravpy.sweep(
+            setup.to_dict(),
+            distances,
+            resolution.to_dict(),
+            names,
+            harmonic_list,
+            threads,
+            callback,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    return SweepResult(
+        setup=setup,
+        resolution=resolution,
+        configs=tuple(names),
+        harmonics=np.asarray(harmonic_list, dtype=np.int64),
+        d0=distances,
+        coefficient=raw["coefficient"],
+        gamma=raw["gamma"],
+        velocity=raw["velocity"],
+        force_amplitude=raw["force_amplitude"],
+        force_phase=raw["force_phase"],
+        displacement_amplitude=raw["displacement_amplitude"],
+        power=raw["power"],
+        static_force=raw["static_force"],
+        bar_coefficients=raw["bar_coefficients"],
+    )
