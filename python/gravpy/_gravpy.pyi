@@ -5,6 +5,25 @@ from typing import Any, Callable, Optional
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "G_CODATA_2018",
+    "__version__",
+    "angular_samples",
+    "check_distance",
+    "configuration_names",
+    "default_resolution",
+    "detector_properties",
+    "gravitational_wave_power",
+    "min_distances",
+    "paper_resolution",
+    "paper_setup",
+    "parse_setup",
+    "setup_to_toml",
+    "sweep",
+    "validate_resolution",
+    "validate_setup",
+]
+
 __version__: str
 G_CODATA_2018: float
 

@@ -30,8 +30,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def _common_options() -> argparse.ArgumentParser:
-    common = argparse.ArgumentParser(add_help=False)
+def _common_options() -> _Parser:
+    common = _Parser(add_help=False)
     common.add_argument("--setup", metavar="FILE", help="TOML setup file (default: the paper's setup)")
     common.add_argument("--json", action="store_true", help="machine-readable output on stdout")
     res = common.add_argument_group("resolution")

@@ -82,8 +82,8 @@ class SweepResult:
     def select(self, name: str, config: str, harmonic: int) -> npt.NDArray[Any]:
         """One field (e.g. ``"gamma"``) as a function of d0 for one configuration and harmonic."""
         i, j = self.index(config, harmonic)
-        values: npt.NDArray[Any] = getattr(self, name)
-        return values[i, j]
+        values: npt.NDArray[Any] = np.asarray(getattr(self, name))
+        return np.asarray(values[i, j])
 
     def records(self) -> list[dict[str, Any]]:
         """One dict per (configuration, harmonic, distance), with the CLI's ``force`` keys."""

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Every test of gravpy. CI (.ci/run) calls exactly this script; the README names it.
+# It installs what the tests need from the project's own files, so it passes on a clean clone.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "install gravpy and its test dependencies"
+python3 -m pip install --quiet --disable-pip-version-check ".[test]"
+
+step "cargo fmt --check"
+cargo fmt --all --check
+
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo test (release: the physics tests run full-size integrals)"
+cargo test --workspace --release
+
+step "cargo bench --no-run"
+cargo bench --workspace --no-run
+
+step "mypy and stubtest"
+python3 -m mypy
+python3 -m mypy.stubtest gravpy._gravpy
+
+step "pytest"
+# The package lives in python/, not at the root, so this tests the installed copy.
+python3 -m pytest python_tests -q
