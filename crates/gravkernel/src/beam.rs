@@ -22,13 +22,14 @@ pub struct BendingMode {
 impl BendingMode {
     /// Bending mode `index` (1, 2 or 3) of a free-free beam of length `length`.
     pub fn free_free(index: usize, length: f64) -> Result<Self> {
-        let beta = *FREE_FREE_BETAS
-            .get(index.wrapping_sub(1))
-            .ok_or_else(|| Error::OutOfRange {
-                field: "mode".into(),
-                value: index as f64,
-                allowed: "1, 2 or 3".into(),
-            })?;
+        let beta =
+            *FREE_FREE_BETAS
+                .get(index.wrapping_sub(1))
+                .ok_or_else(|| Error::OutOfRange {
+                    field: "mode".into(),
+                    value: index as f64,
+                    allowed: "1, 2 or 3".into(),
+                })?;
         check_positive("detector.length", length, "m")?;
         let sigma = (beta.cosh() - beta.cos()) / (beta.sinh() - beta.sin());
         Ok(Self {
@@ -78,7 +79,11 @@ impl FreeFreeBeam {
         check_positive("detector.width", self.width, "m")?;
         check_positive("detector.height", self.height, "m")?;
         check_positive("detector.mass", self.mass, "kg")?;
-        check_positive("detector.bending_stiffness", self.bending_stiffness, "Pa m^4")?;
+        check_positive(
+            "detector.bending_stiffness",
+            self.bending_stiffness,
+            "Pa m^4",
+        )?;
         check_positive("detector.quality_factor", self.quality_factor, "")?;
         if let Some(f) = self.resonance_frequency {
             check_positive("detector.resonance_frequency", f, "Hz")?;
@@ -109,7 +114,8 @@ impl FreeFreeBeam {
     /// Euler-Bernoulli resonance omega0 = beta^2 sqrt(EI / (mu L^4)), rad/s (DESIGN.md §2.3).
     pub fn model_angular_frequency(&self) -> f64 {
         let beta = FREE_FREE_BETAS[0];
-        beta * beta * (self.bending_stiffness / (self.linear_density() * self.length.powi(4))).sqrt()
+        beta * beta
+            * (self.bending_stiffness / (self.linear_density() * self.length.powi(4))).sqrt()
     }
 
     /// The angular resonance used for the response: the measured one when given, else the model's.

@@ -192,6 +192,8 @@ mod tests {
         // cos(2 (90deg - Omega t) + 0.4) = cos(2 Omega t - pi - 0.4).
         let a = Complex64::from_polar(0.5, 0.4);
         let c = Direction::Cw.time_coefficient(2, a, 0.0);
-        assert!((c.arg() - (-std::f64::consts::PI - 0.4 + 2.0 * std::f64::consts::PI)).abs() < 1e-12);
+        assert!(
+            (c.arg() - (-std::f64::consts::PI - 0.4 + 2.0 * std::f64::consts::PI)).abs() < 1e-12
+        );
     }
 }

@@ -65,6 +65,9 @@ pub enum Error {
         /// The limit.
         limit: String,
     },
+    /// A computation that produced NaN or infinity (never returned silently).
+    #[error("numerical failure: {0}")]
+    NonFinite(String),
     /// The caller asked to stop (e.g. Ctrl-C) between chunks of work.
     #[error("interrupted")]
     Interrupted,

@@ -139,9 +139,16 @@ mod tests {
             assert!((total - 2.0).abs() < 1e-13, "n = {n}: sum {total}");
             // x^k integrates to 2/(k+1) for even k, 0 for odd, exactly up to k = 2n - 1.
             for k in 0..(2 * n) {
-                let exact = if k % 2 == 0 { 2.0 / (k as f64 + 1.0) } else { 0.0 };
+                let exact = if k % 2 == 0 {
+                    2.0 / (k as f64 + 1.0)
+                } else {
+                    0.0
+                };
                 let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k as i32)).sum();
-                assert!((got - exact).abs() < 1e-13, "n = {n}, k = {k}: {got} vs {exact}");
+                assert!(
+                    (got - exact).abs() < 1e-13,
+                    "n = {n}, k = {k}: {got} vs {exact}"
+                );
             }
         }
     }

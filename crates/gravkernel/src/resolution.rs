@@ -89,9 +89,13 @@ impl Resolution {
         self.bar.length.validate("resolution.bar.length")?;
         self.bar.width.validate("resolution.bar.width")?;
         self.bar.height.validate("resolution.bar.height")?;
-        self.detector.length.validate("resolution.detector.length")?;
+        self.detector
+            .length
+            .validate("resolution.detector.length")?;
         self.detector.width.validate("resolution.detector.width")?;
-        self.detector.height.validate("resolution.detector.height")?;
+        self.detector
+            .height
+            .validate("resolution.detector.height")?;
         check_count("resolution.angles", self.angles, 2, MAX_ANGLES)?;
         let bar_points = self.bar.points();
         let nodes = self.detector_nodes();

@@ -55,7 +55,11 @@ impl Setup {
     /// Checks every field and that no two bars' swept volumes overlap.
     pub fn validate(&self) -> Result<()> {
         self.detector.validate()?;
-        check_positive("gravitational_constant", self.gravitational_constant, "m^3 kg^-1 s^-2")?;
+        check_positive(
+            "gravitational_constant",
+            self.gravitational_constant,
+            "m^3 kg^-1 s^-2",
+        )?;
         if self.bars.is_empty() {
             return Err(Error::OutOfRange {
                 field: "bars".into(),
@@ -160,7 +164,10 @@ mod tests {
         let min = s.min_distance(0);
         assert!((min - (0.5 * 8.49e-3 + (0.5f64 * 0.49986).hypot(0.5 * 10.06e-3))).abs() < 1e-3);
         let err = s.check_distance(0.2).unwrap_err();
-        assert!(err.to_string().contains("bars[0] would hit the detector"), "{err}");
+        assert!(
+            err.to_string().contains("bars[0] would hit the detector"),
+            "{err}"
+        );
         assert!(s.check_distance(f64::NAN).is_err());
         assert!(s.check_distance(-0.3).is_err());
     }

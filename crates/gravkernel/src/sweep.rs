@@ -95,6 +95,13 @@ impl Engine {
                 g * kernel::modal_sum(&self.nodes, placed)
             })
             .collect();
+        if let Some(j) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite(format!(
+                "the modal force of bars[{}] at d0 = {d0} m is {} (geometry outside the range \
+                 the kernel resolves?)",
+                tasks[j].0, values[j]
+            )));
+        }
         let samples = values
             .chunks(computed)
             .map(|half| (0..n).map(|j| half[j % computed]).collect())
