@@ -117,7 +117,7 @@ def _meta(setup: Setup, resolution: Resolution) -> dict[str, Any]:
 def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if args.d0_count < 3:
         raise ValueError(f"--d0-count = {args.d0_count} is not allowed: it must be at least 3")
-    d0 = np.linspace(args.d0_min, args.d0_max, args.d0_count)
+    d0 = np.round(np.linspace(args.d0_min, args.d0_max, args.d0_count), 12)
     rows = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads, progress=progress)
     out = {
         "method": args.method,

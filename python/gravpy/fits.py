@@ -8,7 +8,6 @@ from typing import Literal, Union
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import curve_fit
 
 __all__ = ["PowerLawFit", "fit_power_law", "interpolate_phase"]
 
@@ -71,6 +70,8 @@ def fit_power_law(
     slope, intercept = np.polyfit(np.log(x), np.log(y), 1)
     gamma, exponent = float(np.exp(intercept)), float(-slope)
     if method == "nonlinear":
+        from scipy.optimize import curve_fit  # imported here: it dominates the CLI start-up
+
         # Fit in scaled units so that both parameters are O(1) for the optimiser.
         x_ref, y_ref = float(np.median(x)), float(np.median(y))
 
@@ -95,6 +96,10 @@ def interpolate_phase(
 ) -> FloatArray:
     """Linear interpolation of a phase (rad) in d0, unwrapped first so it never jumps by 2 pi."""
     x = np.asarray(d0, dtype=float)
-    p = np.unwrap(np.asarray(phase, dtype=float))
+    phases = np.asarray(phase, dtype=float)
+    if x.ndim != 1 or x.shape != phases.shape or x.size == 0:
+        raise ValueError(f"d0 and phase must be 1-D of the same length, got {x.shape} and {phases.shape}")
     order = np.argsort(x)
-    return np.asarray(np.interp(np.asarray(at, dtype=float), x[order], p[order]))
+    # Unwrap along increasing d0: unwrapping in the caller's order breaks for unsorted input.
+    p = np.unwrap(phases[order])
+    return np.asarray(np.interp(np.asarray(at, dtype=float), x[order], p))

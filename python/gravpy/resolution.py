@@ -55,6 +55,20 @@ class Resolution:
     half_turn_symmetry: bool = True
 
     def __post_init__(self) -> None:
+        if self.model not in ("1d", "3d"):
+            raise ValueError(f"model = {self.model!r} is not allowed: it must be '1d' or '3d'")
+        for name in RESOLUTION_AXES[:-1]:
+            rule = getattr(self, name)
+            if not isinstance(rule, AxisRule):
+                raise ValueError(f"{name} must be a gravpy.AxisRule, got {type(rule).__name__}")
+            for part in ("cells", "order"):
+                value = getattr(rule, part)
+                if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                    raise ValueError(
+                        f"{name}.{part} = {value!r} is not allowed: it must be an integer >= 1"
+                    )
+        if isinstance(self.angles, bool) or not isinstance(self.angles, int) or self.angles < 2:
+            raise ValueError(f"angles = {self.angles!r} is not allowed: it must be an integer >= 2")
         _gravpy.validate_resolution(self.to_dict())
 
     @classmethod

@@ -88,6 +88,11 @@ class Setup:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bars", tuple(self.bars))
+        _check_numbers("detector", self.detector)
+        for i, bar in enumerate(self.bars):
+            if not isinstance(bar, Bar):
+                raise ValueError(f"bars[{i}] must be a gravpy.Bar, got {type(bar).__name__}")
+            _check_numbers(f"bars[{i}]", bar)
         _gravpy.validate_setup(self.to_dict())
 
     def to_dict(self) -> dict[str, Any]:
@@ -148,6 +153,18 @@ class Setup:
     def configuration_names(self) -> list[str]:
         """Every rotation configuration of this setup, in the paper's order."""
         return _gravpy.configuration_names(len(self.bars))
+
+
+def _check_numbers(prefix: str, part: object) -> None:
+    """Every field of a setup part is a real number (or None where optional)."""
+    for f in dataclasses.fields(part):  # type: ignore[arg-type]
+        value = getattr(part, f.name)
+        if value is None and f.default is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(
+                f"{prefix}.{f.name} = {value!r} is not allowed: it must be a real number"
+            )
 
 
 def paper_setup() -> Setup:

@@ -154,6 +154,16 @@ def sweep(
     distances = _as_distances(d0)
     names = list(configs) if configs is not None else setup.configuration_names()
     harmonic_list = [int(n) for n in harmonics]
+    # The extension takes unsigned integers: catch negative values here, where they still
+    # give a ValueError naming the argument instead of an OverflowError.
+    for n in harmonic_list:
+        if n < 1:
+            raise ValueError(
+                f"harmonic = {n} is not allowed: it must be an integer from 1 to "
+                f"{resolution.angles // 2} (half the angle samples)"
+            )
+    if threads is not None and int(threads) < 1:
+        raise ValueError(f"threads = {threads} is not allowed: it must be an integer >= 1")
     callback = None
     bar = None
     if progress:

@@ -78,15 +78,10 @@ impl SetupSpec {
             let message = e.message().trim().replace('\n', " ");
             match e.span() {
                 Some(span) => {
-                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-                    let table = text
-                        .lines()
-                        .take(line)
-                        .filter(|l| l.trim_start().starts_with('['))
-                        .last()
-                        .map(|l| format!(" in {}", l.trim()))
-                        .unwrap_or_default();
-                    Error::SetupFile(format!("line {line}{table}: {message}"))
+                    let start = span.start.min(text.len());
+                    let line = text[..start].matches('\n').count() + 1;
+                    let field = field_at(text, line);
+                    Error::SetupFile(format!("line {line}: {field}{message}"))
                 }
                 None => Error::SetupFile(message),
             }
@@ -179,6 +174,47 @@ impl SetupSpec {
     }
 }
 
+/// The dotted name (`bars[1].mass`, `detector`, ...) of what stands on 1-based `line`, with a
+/// trailing ": ", so that a type error names its key even where serde's message does not.
+fn field_at(text: &str, line: usize) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut table = String::new();
+    let mut bars = 0usize;
+    for l in lines.iter().take(line) {
+        let t = l.trim();
+        if t.starts_with("[[") {
+            let name = t.trim_start_matches('[').trim_end_matches(']').trim();
+            if name == "bars" {
+                bars += 1;
+                table = format!("bars[{}]", bars - 1);
+            } else {
+                table = name.to_string();
+            }
+        } else if t.starts_with('[') {
+            table = t
+                .trim_start_matches('[')
+                .trim_end_matches(']')
+                .trim()
+                .to_string();
+        }
+    }
+    let current = lines
+        .get(line.wrapping_sub(1))
+        .map(|l| l.trim())
+        .unwrap_or("");
+    let key = if current.starts_with('[') {
+        ""
+    } else {
+        current.split('=').next().unwrap_or("").trim()
+    };
+    match (table.is_empty(), key.is_empty()) {
+        (true, true) => String::new(),
+        (true, false) => format!("{key}: "),
+        (false, true) => format!("{table}: "),
+        (false, false) => format!("{table}.{key}: "),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,10 +249,13 @@ x = 0.1
     fn unknown_and_missing_keys_are_named() {
         let typo = ISSUE_EXAMPLE.replace("mass = 0.9708", "mas = 0.9708");
         let err = SetupSpec::from_toml_str(&typo).unwrap_err().to_string();
-        assert!(err.contains("mas") && err.contains("[[bars]]"), "{err}");
+        assert!(err.contains("mas") && err.contains("bars[0]"), "{err}");
         let missing = ISSUE_EXAMPLE.replace("quality_factor = 44819", "");
         let err = SetupSpec::from_toml_str(&missing).unwrap_err().to_string();
         assert!(err.contains("quality_factor"), "{err}");
+        let text = ISSUE_EXAMPLE.replace("mass = 0.9708", "mass = \"heavy\"");
+        let err = SetupSpec::from_toml_str(&text).unwrap_err().to_string();
+        assert!(err.contains("bars[0].mass"), "{err}");
         let bad = ISSUE_EXAMPLE.replace("mass = 0.9708", "mass = -1.0");
         let err = SetupSpec::from_toml_str(&bad).unwrap().build().unwrap_err();
         assert!(err.to_string().contains("bars[0].mass"), "{err}");

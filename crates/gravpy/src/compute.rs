@@ -118,7 +118,10 @@ pub fn sweep<'py>(
     out.set_item("velocity", complex(|r| r.velocity)?)?;
     out.set_item("force_amplitude", real(|r| r.force_amplitude)?)?;
     out.set_item("force_phase", real(|r| r.force_phase)?)?;
-    out.set_item("displacement_amplitude", real(|r| r.displacement_amplitude)?)?;
+    out.set_item(
+        "displacement_amplitude",
+        real(|r| r.displacement_amplitude)?,
+    )?;
     out.set_item("power", real(|r| r.power)?)?;
     Ok(out)
 }

@@ -13,8 +13,7 @@ pub fn setup_from_py(spec: &Bound<'_, PyAny>) -> PyResult<Setup> {
 
 /// A validated resolution from its dict form.
 pub fn resolution_from_py(resolution: &Bound<'_, PyAny>) -> PyResult<Resolution> {
-    let r: Resolution =
-        depythonize(resolution).map_err(|e| conversion_error("resolution", e))?;
+    let r: Resolution = depythonize(resolution).map_err(|e| conversion_error("resolution", e))?;
     r.validate().map_err(KernelError)?;
     Ok(r)
 }

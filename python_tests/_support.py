@@ -1,0 +1,45 @@
+"""Helpers shared by the test modules (imported as ``_support``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gravpy import AxisRule, Resolution, SweepResult
+
+#: The issue's example setup file (one bar, stiffness given, no measured resonance).
+EXAMPLE_TOML = """\
+[detector]
+length = 1.0
+width = 8.49e-3
+height = 16.97e-3
+mass = 0.6477
+bending_stiffness = 92.924
+quality_factor = 44819
+
+[[bars]]
+length = 0.49986
+width = 10.06e-3
+height = 10.06e-3
+mass = 0.9708
+x = 0.1
+"""
+
+#: Distances used by the paper-number tests (Sec. 3 uses 296 mm).
+PAPER_D0 = (0.296, 0.3, 0.6)
+
+
+#: A coarse resolution for property tests: ~0.2 ms a sweep, a few % from converged.
+COARSE = Resolution.default().replace(
+    angles=16,
+    bar_length=AxisRule(2, 3),
+    bar_width=AxisRule(1, 2),
+    bar_height=AxisRule(1, 2),
+    detector_length=AxisRule(4, 3),
+    detector_width=AxisRule(1, 2),
+    detector_height=AxisRule(1, 2),
+)
+
+
+def by_config(result: SweepResult) -> dict[str, np.ndarray]:
+    """Coefficient arrays (harmonic, distance) keyed by configuration name."""
+    return {c: result.coefficient[i] for i, c in enumerate(result.configs)}

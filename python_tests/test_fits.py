@@ -1,0 +1,139 @@
+"""Power-law fits and phase interpolation (DESIGN.md §2.7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from gravpy import PowerLawFit, fit_power_law, interpolate_phase
+from gravpy.fits import FitMethod
+
+D0 = np.linspace(0.3, 0.6, 31)
+
+
+@pytest.mark.parametrize("method", ["nonlinear", "loglog"])
+@pytest.mark.parametrize("gamma, exponent", [(0.04, 4.35), (2.7e-3, 5.83), (3.0, 0.5), (1e-20, 2.0), (5e6, 7.0)])
+def test_exact_power_law_is_recovered(method: FitMethod, gamma: float, exponent: float) -> None:
+    y = gamma * D0 ** (-exponent)
+    fit = fit_power_law(D0, y, method=method)
+    assert isinstance(fit, PowerLawFit)
+    assert fit.method == method
+    assert fit.exponent == pytest.approx(exponent, rel=1e-8)
+    assert fit.gamma == pytest.approx(gamma, rel=1e-7)
+    assert fit.r2 == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(fit(D0), y, rtol=1e-7)
+    assert float(fit(0.45)) == pytest.approx(gamma * 0.45 ** (-exponent), rel=1e-7)
+
+
+def test_accepts_lists_and_unsorted_input() -> None:
+    order = np.random.default_rng(1).permutation(D0.size)
+    fit = fit_power_law(list(D0[order]), list(0.04 * D0[order] ** -4.35))
+    assert fit.exponent == pytest.approx(4.35, rel=1e-8)
+
+
+def _noisy() -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(7)
+    return D0, 0.04 * D0**-4.35 * (1 + 0.05 * rng.standard_normal(D0.size))
+
+
+def test_methods_minimise_different_residuals() -> None:
+    """Nonlinear least squares minimises the linear-scale residual; log-log the log residual.
+    Each beats the other on its own measure, and their exponents differ visibly."""
+    x, y = _noisy()
+    nl, ll = fit_power_law(x, y), fit_power_law(x, y, method="loglog")
+
+    def lin(f: PowerLawFit) -> float:
+        return float(np.sum((y - f(x)) ** 2))
+
+    def log(f: PowerLawFit) -> float:
+        return float(np.sum((np.log(y) - np.log(f(x))) ** 2))
+
+    assert lin(nl) < lin(ll)
+    assert log(ll) < log(nl)
+    assert nl.r2 > ll.r2
+    assert 0 < nl.r2 < 1 and 0 < ll.r2 < 1
+    assert abs(nl.exponent - ll.exponent) > 1e-3
+    # R^2 is on the linear scale.
+    assert nl.r2 == pytest.approx(1 - lin(nl) / float(np.sum((y - y.mean()) ** 2)), rel=1e-12)
+
+
+def test_nonlinear_is_a_local_minimum() -> None:
+    x, y = _noisy()
+    fit = fit_power_law(x, y)
+
+    def sse(g: float, a: float) -> float:
+        return float(np.sum((y - g * x ** (-a)) ** 2))
+
+    best = sse(fit.gamma, fit.exponent)
+    for dg, da in [(1e-4, 0), (-1e-4, 0), (0, 1e-4), (0, -1e-4), (1e-4, 1e-4), (-1e-4, -1e-4)]:
+        assert sse(fit.gamma * (1 + dg), fit.exponent + da) >= best * (1 - 1e-12)
+
+
+@pytest.mark.parametrize(
+    "d0, values, pattern",
+    [
+        (D0, np.where(D0 > 0.5, -1.0, 1.0), "values"),
+        (D0, np.where(D0 > 0.5, 0.0, 1.0), "values"),
+        (D0, np.full(D0.size, np.nan), "values"),
+        (D0, np.full(D0.size, np.inf), "values"),
+        (np.where(D0 > 0.5, -D0, D0), np.ones(D0.size), "d0"),
+        (np.where(D0 > 0.5, 0.0, D0), np.ones(D0.size), "d0"),
+        (D0, np.ones(D0.size - 1), "same length"),
+        (D0[:2], np.ones(2), ">= 3"),
+        (np.ones((3, 3)), np.ones((3, 3)), "1-D"),
+    ],
+)
+def test_bad_input_is_rejected(d0: np.ndarray, values: np.ndarray, pattern: str) -> None:
+    for method in ("nonlinear", "loglog"):
+        with pytest.raises(ValueError, match=pattern):
+            fit_power_law(d0, values, method=method)
+
+
+def test_unknown_method_is_rejected() -> None:
+    with pytest.raises(ValueError, match="method"):
+        fit_power_law(D0, D0**-2, method="linear")  # type: ignore[arg-type]
+
+
+def test_phase_interpolation_is_linear() -> None:
+    x = np.array([0.3, 0.4, 0.5])
+    p = np.array([0.1, 0.3, 0.2])
+    assert float(interpolate_phase(x, p, 0.35)) == pytest.approx(0.2, abs=1e-15)
+    assert float(interpolate_phase(x, p, 0.475)) == pytest.approx(0.225, abs=1e-15)
+    np.testing.assert_allclose(interpolate_phase(x, p, x), p, atol=1e-15)
+    out = interpolate_phase(x, p, [0.3, 0.45])
+    assert out.shape == (2,)
+    np.testing.assert_allclose(out, [0.1, 0.25], atol=1e-15)
+
+
+def test_phase_interpolation_unwraps_across_pi() -> None:
+    """A phase going from +170 deg to -170 deg passes through 180 deg, not through 0."""
+    x = np.array([0.3, 0.4])
+    p = np.radians([170.0, -170.0])
+    mid = float(interpolate_phase(x, p, 0.35))
+    assert abs(abs(mid) - math.pi) < 1e-12
+    quarter = float(interpolate_phase(x, p, 0.325))
+    assert quarter == pytest.approx(math.radians(175.0), abs=1e-12)
+    # And the other way round.
+    assert float(interpolate_phase(x, -p, 0.325)) == pytest.approx(math.radians(-175.0), abs=1e-12)
+
+
+def test_phase_interpolation_does_not_depend_on_input_order() -> None:
+    """A phase winding by 6 rad over the grid, given in a scrambled order."""
+    x = np.array([0.3, 0.4, 0.5, 0.6])
+    true = np.array([0.0, 2.0, 4.0, 6.0])
+    wrapped = np.angle(np.exp(1j * true))
+    order = np.array([0, 3, 1, 2])
+    at = np.array([0.35, 0.45, 0.55])
+    expected = np.array([1.0, 3.0, 5.0])
+    sorted_result = interpolate_phase(x, wrapped, at)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (sorted_result - expected))), 0, atol=1e-12)
+    scrambled = interpolate_phase(x[order], wrapped[order], at)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (scrambled - expected))), 0, atol=1e-12)
+
+
+@pytest.mark.parametrize("d0, phase", [([0.3, 0.4, 0.5], [0.1, 0.2]), ([0.3, 0.4], [0.1, 0.2, 0.3]), ([], [])])
+def test_phase_interpolation_rejects_mismatched_input(d0: list[float], phase: list[float]) -> None:
+    with pytest.raises(ValueError, match="same length"):
+        interpolate_phase(d0, phase, 0.35)
