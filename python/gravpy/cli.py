@@ -7,6 +7,7 @@ stderr and exit with status 2; Ctrl-C exits with 130. Neither prints a traceback
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import sys
@@ -21,6 +22,13 @@ from .setups import Setup, load_setup, paper_setup
 from .sweep import sweep
 
 __all__ = ["main", "build_parser"]
+
+
+#: Modules that add more commands. Each defines ``register(subparsers, common)``, which adds
+#: its sub-parsers with ``parents=[common]`` and ``set_defaults(run=fn)``, where
+#: ``fn(args, setup, resolution, progress) -> dict`` prints the human-readable output (when
+#: ``args.json`` is false) and returns what ``--json`` writes.
+_COMMAND_MODULES: tuple[str, ...] = ()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,20 +73,25 @@ def build_parser() -> argparse.ArgumentParser:
     common = _common_options()
 
     t2 = sub.add_parser("table2", parents=[common], help="the paper's Table 2: power-law exponents of |Gamma| over d0")
+    t2.set_defaults(run=_run_table2)
     t2.add_argument("--d0-min", type=float, default=0.300, metavar="M", help="smallest d0, m (default: %(default)s)")
     t2.add_argument("--d0-max", type=float, default=0.600, metavar="M", help="largest d0, m (default: %(default)s)")
     t2.add_argument("--d0-count", type=int, default=31, metavar="N", help="distances (default: %(default)s)")
     t2.add_argument("--method", choices=["nonlinear", "loglog"], default="nonlinear", help="fit (default: %(default)s, as the paper's MATLAB power1)")
 
     force = sub.add_parser("force", parents=[common], help="modal force, Gamma, velocity, displacement and power at d0")
+    force.set_defaults(run=_run_force)
     force.add_argument("--d0", type=float, required=True, action="append", metavar="M", help="distance, m (repeatable)")
     force.add_argument("--harmonic", type=int, action="append", metavar="N", help="harmonic n (repeatable; default: 2 and 4)")
     force.add_argument("--config", action="append", metavar="NAME", help="configuration, e.g. CW-CCW (repeatable; default: all)")
 
     spec = sub.add_parser("spectrum", parents=[common], help="harmonic amplitudes 0..16 relative to the static value (Fig. 2a)")
+    spec.set_defaults(run=_run_spectrum)
     spec.add_argument("--d0", type=float, default=0.3, metavar="M", help="distance, m (default: %(default)s)")
     spec.add_argument("--config", default="CCW-CW", metavar="NAME", help="configuration (default: %(default)s)")
     spec.add_argument("--max-harmonic", type=int, default=16, metavar="N", help="highest harmonic (default: %(default)s)")
+    for module in _COMMAND_MODULES:
+        importlib.import_module(f"{__package__}.{module}").register(sub, common)
     return parser
 
 
@@ -176,9 +189,6 @@ def _run_spectrum(args: argparse.Namespace, setup: Setup, res: Resolution, progr
     }
 
 
-_COMMANDS = {"table2": _run_table2, "force": _run_force, "spectrum": _run_spectrum}
-
-
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the CLI; returns the exit status."""
     parser = build_parser()
@@ -190,7 +200,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         setup = _setup(args)
         res = _resolution(args)
         progress = not args.json and not args.no_progress and sys.stderr.isatty()
-        out = _COMMANDS[args.command](args, setup, res, progress)
+        out = args.run(args, setup, res, progress)
         if args.json:
             out["meta"] = _meta(setup, res)
             json.dump(out, sys.stdout, indent=2)
