@@ -63,6 +63,9 @@ class Bar:
         Height offset of the rotation centre, m.
     phase_offset_deg : float
         Offset added to the bar's angle, degrees (the paper's "bar angle difference").
+    eccentricity_x, eccentricity_y : float
+        Offset of the centre of mass from the rotation axis in the bar's own frame (along
+        its length, across it), m. Non-zero values break the half-turn symmetry.
     """
 
     length: float
@@ -72,6 +75,8 @@ class Bar:
     x: float
     z: float = 0.0
     phase_offset_deg: float = 0.0
+    eccentricity_x: float = 0.0
+    eccentricity_y: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -79,16 +84,23 @@ class Setup:
     """A detector, its transmitter bars (bar 1 first) and the gravitational constant.
 
     The distance d0 between the detector axis and the rotation centres is not part of a
-    setup: sweeps vary it. Construction validates every field (``ValueError`` names it).
+    setup: sweeps vary it. ``misalignment_deg`` is the angle about z from the detector axis
+    to the line through the rotation centres (the transmitter turns about (L/2, d0)).
+    Construction validates every field (``ValueError`` names it).
     """
 
     detector: Detector
     bars: tuple[Bar, ...]
     gravitational_constant: float = _gravpy.G_CODATA_2018
+    misalignment_deg: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bars", tuple(self.bars))
         _check_numbers("detector", self.detector)
+        for name in ("gravitational_constant", "misalignment_deg"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"{name} = {value!r} is not allowed: it must be a real number")
         for i, bar in enumerate(self.bars):
             if not isinstance(bar, Bar):
                 raise ValueError(f"bars[{i}] must be a gravpy.Bar, got {type(bar).__name__}")
@@ -100,6 +112,7 @@ class Setup:
         detector = {k: v for k, v in dataclasses.asdict(self.detector).items() if v is not None}
         return {
             "gravitational_constant": self.gravitational_constant,
+            "misalignment_deg": self.misalignment_deg,
             "detector": detector,
             "bars": [dataclasses.asdict(b) for b in self.bars],
         }
@@ -112,6 +125,7 @@ class Setup:
             detector=Detector(**data["detector"]),
             bars=tuple(Bar(**b) for b in data["bars"]),
             gravitational_constant=data.get("gravitational_constant", _gravpy.G_CODATA_2018),
+            misalignment_deg=data.get("misalignment_deg", 0.0),
         )
 
     @classmethod

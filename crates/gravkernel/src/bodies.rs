@@ -89,6 +89,10 @@ pub struct Bar {
     pub z: f64,
     /// Phase offset added to the bar's angle, rad (the paper's "bar angle difference").
     pub phase_offset: f64,
+    /// Offset of the bar's centre of mass from the rotation axis in its own frame (along its
+    /// length, across it), m. Non-zero values break the half-turn symmetry and give odd
+    /// harmonics (paper Sec. MU: "eccentricity of 1 um").
+    pub eccentricity: [f64; 2],
 }
 
 impl Bar {
@@ -101,17 +105,26 @@ impl Bar {
         check_positive(&f("mass"), self.mass, "kg")?;
         check_finite(&f("x"), self.x, "m")?;
         check_finite(&f("z"), self.z, "m")?;
-        check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")
+        check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")?;
+        check_finite(&f("eccentricity_x"), self.eccentricity[0], "m")?;
+        check_finite(&f("eccentricity_y"), self.eccentricity[1], "m")
+    }
+
+    /// True when a half turn maps the bar onto itself (no eccentricity).
+    pub fn is_half_turn_symmetric(&self) -> bool {
+        self.eccentricity == [0.0, 0.0]
     }
 
     /// Radius of the disc the bar sweeps over a full turn, m.
     pub fn swept_radius(&self) -> f64 {
-        (0.5 * self.length).hypot(0.5 * self.width)
+        (0.5 * self.length + self.eccentricity[0].abs())
+            .hypot(0.5 * self.width + self.eccentricity[1].abs())
     }
 
-    /// z-moment of inertia about the rotation axis, kg m^2.
+    /// z-moment of inertia about the rotation axis, kg m^2 (parallel-axis term included).
     pub fn moment_of_inertia_z(&self) -> f64 {
-        self.mass * (self.length.powi(2) + self.width.powi(2)) / 12.0
+        let [ex, ey] = self.eccentricity;
+        self.mass * ((self.length.powi(2) + self.width.powi(2)) / 12.0 + ex * ex + ey * ey)
     }
 
     /// The bar split into point masses in its own frame (long axis along x). Each point
@@ -126,8 +139,8 @@ impl Bar {
         for (x, wxi) in xs.iter().zip(&wx) {
             for (y, wyi) in ys.iter().zip(&wy) {
                 for (z, wzi) in zs.iter().zip(&wz) {
-                    cloud.x.push(*x);
-                    cloud.y.push(*y);
+                    cloud.x.push(x + self.eccentricity[0]);
+                    cloud.y.push(y + self.eccentricity[1]);
                     cloud.z.push(*z);
                     cloud.m.push(density * wxi * wyi * wzi);
                 }
@@ -150,6 +163,7 @@ mod tests {
             x: 0.1,
             z: 0.0,
             phase_offset: 0.0,
+            eccentricity: [0.0, 0.0],
         }
     }
 

@@ -17,14 +17,17 @@ pub struct Setup {
     pub bars: Vec<Bar>,
     /// Gravitational constant, m^3 kg^-1 s^-2.
     pub gravitational_constant: f64,
+    /// Angle about z from the detector axis to the line through the rotation centres, rad,
+    /// turning the transmitter (centres and angle reference) about (L_d/2, d0)
+    /// (paper Sec. MU: "angular misalignment of 0.03 deg").
+    pub misalignment: f64,
 }
 
 impl Setup {
     /// The paper's setup (Table S1 and Sec. 3): two tungsten bars 800 mm apart, symmetric
     /// about the middle of a 1 m titanium beam with Q = 44819 and f0 = 42.650759 Hz.
     pub fn paper() -> Self {
-        let length = 1.0;
-        let x0 = 0.8;
+        // Rotation centres x0 = 800 mm apart, symmetric about the middle of the 1 m beam.
         let bar = |mass: f64, height: f64, x: f64| Bar {
             length: 0.49986,
             width: 10.06e-3,
@@ -33,10 +36,11 @@ impl Setup {
             x,
             z: 0.0,
             phase_offset: 0.0,
+            eccentricity: [0.0, 0.0],
         };
         Setup {
             detector: FreeFreeBeam {
-                length,
+                length: 1.0,
                 width: 8.49e-3,
                 height: 16.97e-3,
                 mass: 0.6477,
@@ -44,11 +48,9 @@ impl Setup {
                 quality_factor: 44819.0,
                 resonance_frequency: Some(42.650759),
             },
-            bars: vec![
-                bar(0.9708, 10.06e-3, 0.5 * (length - x0)),
-                bar(0.9718, 10.07e-3, 0.5 * (length + x0)),
-            ],
+            bars: vec![bar(0.9708, 10.06e-3, 0.1), bar(0.9718, 10.07e-3, 0.9)],
             gravitational_constant: G_CODATA_2018,
+            misalignment: 0.0,
         }
     }
 
@@ -87,22 +89,32 @@ impl Setup {
         Ok(())
     }
 
+    /// Rotation centre of bar `index` at distance `d0`, m: on the transmitter line, turned by
+    /// the misalignment about (L_d/2, d0).
+    pub fn centre(&self, index: usize, d0: f64) -> [f64; 3] {
+        let bar = &self.bars[index];
+        let half = 0.5 * self.detector.length;
+        let (s, c) = self.misalignment.sin_cos();
+        [half + (bar.x - half) * c, d0 + (bar.x - half) * s, bar.z]
+    }
+
+    /// Phase offset of bar `index` as the configurations use it: its own offset plus the
+    /// misalignment, which turns the transmitter's angle reference with it, rad.
+    pub fn phase_offset(&self, index: usize) -> f64 {
+        self.bars[index].phase_offset + self.misalignment
+    }
+
     /// Smallest gap over a full turn between bar `index`'s swept volume (a cylinder of the
     /// swept radius and the bar's height) and the detector's box, at distance `d0`; negative
     /// when they overlap.
     pub fn clearance(&self, index: usize, d0: f64) -> f64 {
         let bar = &self.bars[index];
         let det = &self.detector;
-        let dx = if bar.x < 0.0 {
-            -bar.x
-        } else if bar.x > det.length {
-            bar.x - det.length
-        } else {
-            0.0
-        };
-        let dy = (d0.abs() - 0.5 * det.width).max(0.0);
+        let [x, y, z] = self.centre(index, d0);
+        let dx = (-x).max(x - det.length).max(0.0);
+        let dy = (y.abs() - 0.5 * det.width).max(0.0);
         let planar = dx.hypot(dy) - bar.swept_radius();
-        let dz = (bar.z.abs() - 0.5 * (bar.height + det.height)).max(0.0);
+        let dz = (z.abs() - 0.5 * (bar.height + det.height)).max(0.0);
         if dz > 0.0 {
             planar.max(0.0).hypot(dz)
         } else {
@@ -110,7 +122,7 @@ impl Setup {
         }
     }
 
-    /// Smallest d0 > 0 at which bar `index` clears the detector (0 when it always does).
+    /// Smallest d0 > 0 beyond which bar `index` clears the detector (0 when it always does).
     pub fn min_distance(&self, index: usize) -> f64 {
         let bar = &self.bars[index];
         let det = &self.detector;
@@ -118,18 +130,14 @@ impl Setup {
         if dz > 0.0 {
             return 0.0;
         }
-        let dx = if bar.x < 0.0 {
-            -bar.x
-        } else if bar.x > det.length {
-            bar.x - det.length
-        } else {
-            0.0
-        };
+        // The centre's offset from d0 along y does not depend on d0.
+        let [x, y_at_zero, _] = self.centre(index, 0.0);
+        let dx = (-x).max(x - det.length).max(0.0);
         let r = bar.swept_radius();
         if dx >= r {
             0.0
         } else {
-            0.5 * det.width + (r * r - dx * dx).sqrt()
+            (0.5 * det.width + (r * r - dx * dx).sqrt() - y_at_zero).max(0.0)
         }
     }
 

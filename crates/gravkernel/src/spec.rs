@@ -55,6 +55,16 @@ pub struct BarSpec {
     /// Phase offset added to the bar's angle, degrees.
     #[serde(default)]
     pub phase_offset_deg: f64,
+    /// Centre-of-mass offset from the rotation axis along the bar's length, m.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub eccentricity_x: f64,
+    /// Centre-of-mass offset from the rotation axis across the bar, m.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub eccentricity_y: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// A whole setup file.
@@ -64,6 +74,9 @@ pub struct SetupSpec {
     /// G, m^3 kg^-1 s^-2 (CODATA 2018 when absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravitational_constant: Option<f64>,
+    /// Angle from the detector axis to the line through the rotation centres, degrees.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub misalignment_deg: f64,
     /// The detector.
     pub detector: DetectorSpec,
     /// The bars.
@@ -134,9 +147,11 @@ impl SetupSpec {
                     x: b.x,
                     z: b.z,
                     phase_offset: b.phase_offset_deg.to_radians(),
+                    eccentricity: [b.eccentricity_x, b.eccentricity_y],
                 })
                 .collect(),
             gravitational_constant: self.gravitational_constant.unwrap_or(G_CODATA_2018),
+            misalignment: self.misalignment_deg.to_radians(),
         };
         setup.validate()?;
         Ok(setup)
@@ -147,6 +162,7 @@ impl SetupSpec {
         let d = &setup.detector;
         Self {
             gravitational_constant: Some(setup.gravitational_constant),
+            misalignment_deg: setup.misalignment.to_degrees(),
             detector: DetectorSpec {
                 length: d.length,
                 width: d.width,
@@ -168,6 +184,8 @@ impl SetupSpec {
                     x: b.x,
                     z: b.z,
                     phase_offset_deg: b.phase_offset.to_degrees(),
+                    eccentricity_x: b.eccentricity[0],
+                    eccentricity_y: b.eccentricity[1],
                 })
                 .collect(),
         }

@@ -77,21 +77,32 @@ impl Engine {
     pub fn angular_samples(&self, d0: f64) -> Result<Vec<Vec<f64>>> {
         self.setup.check_distance(d0)?;
         let n = self.resolution.angles;
-        let computed = if self.resolution.half_turn_symmetry && n % 2 == 0 {
-            n / 2
-        } else {
-            n
-        };
-        let tasks: Vec<(usize, usize)> = (0..self.clouds.len())
-            .flat_map(|k| (0..computed).map(move |j| (k, j)))
+        // Angles computed per bar: half a turn when the bar maps onto itself under a half
+        // turn (its force then repeats with period pi), else the full turn.
+        let computed: Vec<usize> = self
+            .setup
+            .bars
+            .iter()
+            .map(|b| {
+                if self.resolution.half_turn_symmetry && n % 2 == 0 && b.is_half_turn_symmetric() {
+                    n / 2
+                } else {
+                    n
+                }
+            })
+            .collect();
+        let tasks: Vec<(usize, usize)> = computed
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &m)| (0..m).map(move |j| (k, j)))
             .collect();
         let g = self.setup.gravitational_constant;
         let values: Vec<f64> = tasks
             .par_iter()
             .map_init(PointCloud::default, |placed, &(k, j)| {
-                let bar = &self.setup.bars[k];
                 let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-                self.clouds[k].place_into(angle, Vector3::new(bar.x, d0, bar.z), placed);
+                let centre = Vector3::from(self.setup.centre(k, d0));
+                self.clouds[k].place_into(angle, centre, placed);
                 g * kernel::modal_sum(&self.nodes, placed)
             })
             .collect();
@@ -102,10 +113,13 @@ impl Engine {
                 tasks[j].0, values[j]
             )));
         }
-        let samples = values
-            .chunks(computed)
-            .map(|half| (0..n).map(|j| half[j % computed]).collect())
-            .collect();
+        let mut samples = Vec::with_capacity(computed.len());
+        let mut start = 0;
+        for &m in &computed {
+            let own = &values[start..start + m];
+            samples.push((0..n).map(|j| own[j % m]).collect());
+            start += m;
+        }
         Ok(samples)
     }
 
@@ -172,7 +186,9 @@ impl Sweep {
                 reason: format!("the setup has {} bar(s)", a.len()),
             });
         }
-        let offsets: Vec<f64> = setup.bars.iter().map(|b| b.phase_offset).collect();
+        let offsets: Vec<f64> = (0..setup.bars.len())
+            .map(|k| setup.phase_offset(k))
+            .collect();
         Ok(config.combine(n, &a, &offsets))
     }
 
