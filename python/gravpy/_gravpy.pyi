@@ -47,10 +47,14 @@ def sweep(
     harmonics: list[int],
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], object]] = None,
+    mode: Optional[str] = None,
+    mode_samples: Optional[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = None,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def angular_samples(
     setup: dict[str, Any],
     d0: float,
     resolution: dict[str, Any],
     threads: Optional[int] = None,
+    mode: Optional[str] = None,
+    mode_samples: Optional[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = None,
 ) -> npt.NDArray[np.float64]: ...

@@ -37,12 +37,15 @@ class SweepResult:
         c_n of the total modal force, N (F(t) = ... + 2|c_n| cos(n Omega t + arg c_n)).
     gamma : complex ndarray
         Gamma = 2 c_n / (G m*), kg/m^2 (paper Eq. 2).
-    velocity : complex ndarray
-        Bending velocity at resonance v_b0 = G Q Gamma / omega0, m/s.
+    mode : str
+        The detector mode projected on (``"bending1"`` unless asked otherwise).
+    velocity : complex ndarray or None
+        Bending velocity at resonance v_b0 = G Q Gamma / omega0, m/s (``None`` for modes
+        other than ``bending1``, whose resonance needs their own Q and frequency).
     force_amplitude, force_phase : ndarray
         |F_n| (N) and arg c_n (rad).
-    displacement_amplitude, power : ndarray
-        |v_b0| / omega0 (m) and Q |F_n|^2 / (2 m* omega0) (W).
+    displacement_amplitude, power : ndarray or None
+        |v_b0| / omega0 (m) and Q |F_n|^2 / (2 m* omega0) (W); ``None`` as ``velocity``.
     static_force : ndarray
         (configuration, distance): the n = 0 modal force of the turning bars, N.
     bar_coefficients : complex ndarray
@@ -56,13 +59,14 @@ class SweepResult:
     d0: FloatArray
     coefficient: ComplexArray
     gamma: ComplexArray
-    velocity: ComplexArray
+    velocity: Optional[ComplexArray]
     force_amplitude: FloatArray
     force_phase: FloatArray
-    displacement_amplitude: FloatArray
-    power: FloatArray
+    displacement_amplitude: Optional[FloatArray]
+    power: Optional[FloatArray]
     static_force: FloatArray
     bar_coefficients: ComplexArray
+    mode: str = "bending1"
 
     def index(self, config: str, harmonic: int) -> tuple[int, int]:
         """Axis-0 and axis-1 indices of ``config`` and ``harmonic``."""
@@ -82,8 +86,10 @@ class SweepResult:
     def select(self, name: str, config: str, harmonic: int) -> npt.NDArray[Any]:
         """One field (e.g. ``"gamma"``) as a function of d0 for one configuration and harmonic."""
         i, j = self.index(config, harmonic)
-        values: npt.NDArray[Any] = np.asarray(getattr(self, name))
-        return np.asarray(values[i, j])
+        values = getattr(self, name)
+        if values is None:
+            raise ValueError(f"{name} is not available for mode {self.mode!r}")
+        return np.asarray(np.asarray(values)[i, j])
 
     def records(self) -> list[dict[str, Any]]:
         """One dict per (configuration, harmonic, distance), with the CLI's ``force`` keys."""
@@ -92,20 +98,22 @@ class SweepResult:
             for j, n in enumerate(self.harmonics.tolist()):
                 for k, d in enumerate(self.d0.tolist()):
                     g = complex(self.gamma[i, j, k])
-                    rows.append(
-                        {
-                            "config": config,
-                            "harmonic": n,
-                            "d0": d,
-                            "force_amplitude": float(self.force_amplitude[i, j, k]),
-                            "force_phase_deg": float(np.degrees(self.force_phase[i, j, k])),
-                            "gamma_abs": abs(g),
-                            "gamma_phase_deg": float(np.degrees(np.angle(g))),
-                            "velocity_amplitude": float(abs(self.velocity[i, j, k])),
-                            "displacement_amplitude": float(self.displacement_amplitude[i, j, k]),
-                            "power": float(self.power[i, j, k]),
-                        }
-                    )
+                    row: dict[str, Any] = {
+                        "config": config,
+                        "harmonic": n,
+                        "d0": d,
+                        "force_amplitude": float(self.force_amplitude[i, j, k]),
+                        "force_phase_deg": float(np.degrees(self.force_phase[i, j, k])),
+                        "gamma_abs": abs(g),
+                        "gamma_phase_deg": float(np.degrees(np.angle(g))),
+                    }
+                    if self.velocity is not None:
+                        row["velocity_amplitude"] = float(abs(self.velocity[i, j, k]))
+                    if self.displacement_amplitude is not None:
+                        row["displacement_amplitude"] = float(self.displacement_amplitude[i, j, k])
+                    if self.power is not None:
+                        row["power"] = float(self.power[i, j, k])
+                    rows.append(row)
         return rows
 
 
@@ -125,6 +133,7 @@ def sweep(
     resolution: Optional[Resolution] = None,
     threads: Optional[int] = None,
     progress: bool = False,
+    mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = "bending1",
 ) -> SweepResult:
     """Compute the modal force harmonics and detector response over distances d0.
 
@@ -144,6 +153,10 @@ def sweep(
         Worker threads (default: all cores). Results do not depend on it.
     progress : bool
         Show a tqdm progress bar over the distances.
+    mode : str or (x, U)
+        Detector mode to project on: ``"bending1"`` (default, the paper's), ``"bending2"``,
+        ``"bending3"``, ``"translation"``, ``"rotation"``, or samples ``(x, U)`` of your own
+        shape (x from 0 to the detector length, m), interpolated by a cubic spline.
 
     Returns
     -------
@@ -175,6 +188,16 @@ def sweep(
             assert bar is not None
             bar.update(done - bar.n)
 
+    mode_name: Optional[str] = None
+    samples: Optional[tuple[FloatArray, FloatArray]] = None
+    if isinstance(mode, str):
+        mode_name = mode
+    else:
+        x, u = mode
+        samples = (
+            np.ascontiguousarray(x, dtype=np.float64),
+            np.ascontiguousarray(u, dtype=np.float64),
+        )
     try:
         raw = _gravpy.sweep(
             setup.to_dict(),
@@ -184,6 +207,8 @@ def sweep(
             harmonic_list,
             threads,
             callback,
+            mode_name,
+            samples,
         )
     finally:
         if bar is not None:
@@ -196,11 +221,12 @@ def sweep(
         d0=distances,
         coefficient=raw["coefficient"],
         gamma=raw["gamma"],
-        velocity=raw["velocity"],
+        velocity=raw.get("velocity"),
         force_amplitude=raw["force_amplitude"],
         force_phase=raw["force_phase"],
-        displacement_amplitude=raw["displacement_amplitude"],
-        power=raw["power"],
+        displacement_amplitude=raw.get("displacement_amplitude"),
+        power=raw.get("power"),
         static_force=raw["static_force"],
         bar_coefficients=raw["bar_coefficients"],
+        mode=mode_name if mode_name is not None else "sampled",
     )

@@ -1,7 +1,8 @@
 //! Quadrature nodes on the detector beam and their modal projection weights.
 
-use crate::beam::{BendingMode, FreeFreeBeam};
+use crate::beam::FreeFreeBeam;
 use crate::error::Result;
+use crate::modes::ModeFunction;
 use crate::quadrature::AxisRule;
 
 /// Which detector model the modal force is integrated over (DESIGN.md §2.3).
@@ -60,7 +61,7 @@ impl DetectorNodes {
     /// Nodes for any mode shape of `beam`.
     pub fn for_mode(
         beam: &FreeFreeBeam,
-        mode: &BendingMode,
+        mode: &impl ModeFunction,
         model: DetectorModel,
         rule: &DetectorRule,
     ) -> Self {

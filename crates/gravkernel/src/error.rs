@@ -52,6 +52,11 @@ pub enum Error {
         /// Why it was rejected and what is allowed.
         reason: String,
     },
+    /// A detector mode name that is not known.
+    #[error(
+        "unknown mode '{0}': use bending1, bending2, bending3, translation, rotation, or sampled values"
+    )]
+    UnknownMode(String),
     /// A setup file that cannot be read as the gravpy schema.
     #[error("setup file: {0}")]
     SetupFile(String),

@@ -10,6 +10,7 @@ use crate::detector::DetectorNodes;
 use crate::error::{Error, Result};
 use crate::harmonics;
 use crate::kernel::{self, PackedNodes};
+use crate::modes::Mode;
 use crate::resolution::Resolution;
 use crate::response::Response;
 use crate::setup::Setup;
@@ -38,11 +39,23 @@ pub struct Sweep {
 }
 
 impl Engine {
-    /// Validates `setup` and `resolution` and builds the detector nodes and bar clouds.
+    /// Validates `setup` and `resolution` and builds the detector nodes (for the first
+    /// bending mode) and bar clouds.
     pub fn new(setup: Setup, resolution: Resolution) -> Result<Self> {
+        let mode = Mode::Bending(setup.detector.mode()?);
+        Self::with_mode(setup, resolution, &mode)
+    }
+
+    /// As [`Engine::new`], projecting on `mode` instead of the first bending mode.
+    pub fn with_mode(setup: Setup, resolution: Resolution, mode: &Mode) -> Result<Self> {
         setup.validate()?;
         resolution.validate()?;
-        let nodes = DetectorNodes::new(&setup.detector, resolution.model, &resolution.detector)?;
+        let nodes = DetectorNodes::for_mode(
+            &setup.detector,
+            mode,
+            resolution.model,
+            &resolution.detector,
+        );
         let clouds = setup
             .bars
             .iter()

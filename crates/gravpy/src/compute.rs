@@ -4,7 +4,7 @@
 use crate::convert::{resolution_from_py, setup_from_py};
 use crate::errors::{no_panic, KernelError};
 use gravkernel::parallel::with_threads;
-use gravkernel::{Complex64, Configuration, Engine, Error, Response};
+use gravkernel::{Complex64, Configuration, Engine, Error, Mode, Response, SampledMode};
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -15,8 +15,13 @@ use pyo3::types::PyDict;
 /// shape (configuration, harmonic, distance): `coefficient`, `gamma`, `velocity` (complex),
 /// `force_amplitude`, `force_phase`, `displacement_amplitude`, `power` (real); and
 /// `static_force` (configuration, distance): the n = 0 modal force of the turning bars, N.
+///
+/// `mode` names the detector mode (`bending1` by default; `bending2`, `bending3`,
+/// `translation`, `rotation`), or `mode_samples = (x, U)` gives a sampled shape. For any mode
+/// but `bending1`, `gamma` uses that mode's modal mass and the resonance keys (`velocity`,
+/// `displacement_amplitude`, `power`) are left out: they need that mode's own Q and frequency.
 #[pyfunction]
-#[pyo3(signature = (setup, d0, resolution, configs, harmonics, threads=None, progress=None))]
+#[pyo3(signature = (setup, d0, resolution, configs, harmonics, threads=None, progress=None, mode=None, mode_samples=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -27,8 +32,11 @@ pub fn sweep<'py>(
     harmonics: Vec<usize>,
     threads: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
+    mode: Option<&str>,
+    mode_samples: Option<(PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let setup = setup_from_py(setup)?;
+    let (mode, first_mode) = mode_from_py(&setup, mode, mode_samples)?;
     let resolution = resolution_from_py(resolution)?;
     let distances = d0.as_slice()?.to_vec();
     let configs: Vec<Configuration> = configs
@@ -48,7 +56,7 @@ pub fn sweep<'py>(
     for &d in &distances {
         setup.check_distance(d).map_err(KernelError)?;
     }
-    let engine = Engine::new(setup.clone(), resolution).map_err(KernelError)?;
+    let engine = Engine::with_mode(setup.clone(), resolution, &mode).map_err(KernelError)?;
 
     // Distance by distance: the GIL is released for the work and taken back briefly between
     // distances to report progress and notice Ctrl-C.
@@ -74,10 +82,15 @@ pub fn sweep<'py>(
 
     let (nc, nh, nd) = (configs.len(), harmonics.len(), distances.len());
     let mut responses: Vec<Response> = Vec::with_capacity(nc * nh * nd);
+    let modal_mass = mode.modal_mass(&setup.detector);
     for config in &configs {
         for &n in &harmonics {
             for i in 0..nd {
-                responses.push(sweep.response(&setup, config, i, n).map_err(KernelError)?);
+                let mut r = sweep.response(&setup, config, i, n).map_err(KernelError)?;
+                if !first_mode {
+                    r.gamma = 2.0 * r.coefficient / (setup.gravitational_constant * modal_mass);
+                }
+                responses.push(r);
             }
         }
     }
@@ -128,17 +141,20 @@ pub fn sweep<'py>(
 
 /// Modal force (N) of each bar over its own angle phi_j = 2 pi j / N at `d0`: shape (bar, N).
 #[pyfunction]
-#[pyo3(signature = (setup, d0, resolution, threads=None))]
+#[pyo3(signature = (setup, d0, resolution, threads=None, mode=None, mode_samples=None))]
 pub fn angular_samples<'py>(
     py: Python<'py>,
     setup: &Bound<'py, PyAny>,
     d0: f64,
     resolution: &Bound<'py, PyAny>,
     threads: Option<usize>,
+    mode: Option<&str>,
+    mode_samples: Option<(PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>)>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let setup = setup_from_py(setup)?;
     let resolution = resolution_from_py(resolution)?;
-    let engine = Engine::new(setup, resolution).map_err(KernelError)?;
+    let (mode, _) = mode_from_py(&setup, mode, mode_samples)?;
+    let engine = Engine::with_mode(setup, resolution, &mode).map_err(KernelError)?;
     let samples = py.detach(|| {
         no_panic(|| {
             with_threads(threads, || engine.angular_samples(d0))
@@ -147,6 +163,33 @@ pub fn angular_samples<'py>(
         })
     })?;
     Ok(PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))?)
+}
+
+/// The detector mode from its name or samples; the flag is true for the first bending mode.
+fn mode_from_py(
+    setup: &gravkernel::Setup,
+    name: Option<&str>,
+    samples: Option<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>,
+) -> PyResult<(Mode, bool)> {
+    match (name, samples) {
+        (Some(_), Some(_)) => Err(pyo3::exceptions::PyValueError::new_err(
+            "give mode or mode_samples, not both",
+        )),
+        (_, Some((x, u))) => {
+            let s = SampledMode::new(
+                x.as_slice()?.to_vec(),
+                u.as_slice()?.to_vec(),
+                setup.detector.length,
+            )
+            .map_err(KernelError)?;
+            Ok((Mode::Sampled(s), false))
+        }
+        (name, None) => {
+            let name = name.unwrap_or("bending1");
+            let mode = Mode::named(name, &setup.detector).map_err(KernelError)?;
+            Ok((mode, name == "bending1"))
+        }
+    }
 }
 
 fn conversion_error_shape(e: &numpy::FromVecError) -> PyErr {
