@@ -97,7 +97,10 @@ impl Engine {
             .bars
             .iter()
             .map(|b| {
-                if self.resolution.half_turn_symmetry && n % 2 == 0 && b.is_half_turn_symmetric() {
+                if self.resolution.half_turn_symmetry
+                    && n.is_multiple_of(2)
+                    && b.is_half_turn_symmetric()
+                {
                     n / 2
                 } else {
                     n

@@ -105,10 +105,10 @@ pub fn sweep<'py>(
     }
     let shape = [nc, nh, nd];
     let complex = |f: fn(&Response) -> Complex64| -> PyResult<Bound<'py, PyArray3<Complex64>>> {
-        Ok(PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)?)
+        PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)
     };
     let real = |f: fn(&Response) -> f64| -> PyResult<Bound<'py, PyArray3<f64>>> {
-        Ok(PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)?)
+        PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)
     };
     let out = PyDict::new(py);
     let bars = setup.bars.len();
@@ -162,7 +162,7 @@ pub fn angular_samples<'py>(
                 .map_err(|e| KernelError(e).into())
         })
     })?;
-    Ok(PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))?)
+    PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))
 }
 
 /// The detector mode from its name or samples; the flag is true for the first bending mode.
