@@ -23,14 +23,18 @@ from .paper import (
     spectrum,
     table2,
 )
-from .resolution import AxisRule, Resolution
-from .setups import Bar, Detector, Setup, load_setup, paper_setup
+from .resolution import AxisRule, BodyRule, Resolution
+from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, load_setup, paper_setup
 from .sweep import SweepResult, sweep
 
 __all__ = [
     "__version__",
     "G_CODATA_2018",
     "Bar",
+    "Cylinder",
+    "Hole",
+    "PointBody",
+    "BodyRule",
     "Detector",
     "Setup",
     "paper_setup",

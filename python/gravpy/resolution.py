@@ -8,7 +8,7 @@ from typing import Any, Literal
 
 from . import _gravpy
 
-__all__ = ["AxisRule", "Resolution", "RESOLUTION_AXES"]
+__all__ = ["AxisRule", "BodyRule", "Resolution", "RESOLUTION_AXES"]
 
 #: The names :meth:`Resolution.refined` accepts.
 RESOLUTION_AXES = (
@@ -37,11 +37,22 @@ class AxisRule:
 
 
 @dataclass(frozen=True)
+class BodyRule:
+    """How discs are split into point masses: Gauss-Legendre across the radius and height,
+    ``azimuthal`` equal steps around each ring."""
+
+    radial: AxisRule = AxisRule(4, 6)
+    azimuthal: int = 96
+    height: AxisRule = AxisRule(1, 4)
+
+
+@dataclass(frozen=True)
 class Resolution:
     """Everything that sets the numerical error of a computation.
 
     Use :meth:`default` (converged to better than 1e-4 relative in Gamma) or :meth:`paper`
-    (the paper's 396 bar elements and 64 angles, App. B).
+    (the paper's 396 bar elements and 64 angles, App. B). ``bar_model`` chooses point masses,
+    the exact prism (Nagy et al. 2000) or a thin rod for the bars.
     """
 
     bar_length: AxisRule
@@ -53,10 +64,16 @@ class Resolution:
     model: Literal["1d", "3d"] = "3d"
     angles: int = 64
     half_turn_symmetry: bool = True
+    bar_model: Literal["points", "prism", "rod"] = "points"
+    body: BodyRule = BodyRule()
 
     def __post_init__(self) -> None:
         if self.model not in ("1d", "3d"):
             raise ValueError(f"model = {self.model!r} is not allowed: it must be '1d' or '3d'")
+        if self.bar_model not in ("points", "prism", "rod"):
+            raise ValueError(
+                f"bar_model = {self.bar_model!r} is not allowed: it must be 'points', 'prism' or 'rod'"
+            )
         for name in RESOLUTION_AXES[:-1]:
             rule = getattr(self, name)
             if not isinstance(rule, AxisRule):
@@ -95,6 +112,14 @@ class Resolution:
             model=data["model"],
             angles=data["angles"],
             half_turn_symmetry=data["half_turn_symmetry"],
+            bar_model=data.get("bar_model", "points"),
+            body=BodyRule(
+                radial=AxisRule(**data["body"]["radial"]),
+                azimuthal=data["body"]["azimuthal"],
+                height=AxisRule(**data["body"]["height"]),
+            )
+            if "body" in data
+            else BodyRule(),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -114,6 +139,12 @@ class Resolution:
             "model": self.model,
             "angles": self.angles,
             "half_turn_symmetry": self.half_turn_symmetry,
+            "bar_model": self.bar_model,
+            "body": {
+                "radial": rule(self.body.radial),
+                "azimuthal": self.body.azimuthal,
+                "height": rule(self.body.height),
+            },
         }
 
     def replace(self, **changes: Any) -> "Resolution":

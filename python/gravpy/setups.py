@@ -14,7 +14,7 @@ from typing import Any, Optional, Union
 
 from . import _gravpy
 
-__all__ = ["Detector", "Bar", "Setup", "paper_setup", "load_setup"]
+__all__ = ["Detector", "Bar", "Hole", "Cylinder", "PointBody", "Setup", "paper_setup", "load_setup"]
 
 
 @dataclass(frozen=True)
@@ -80,6 +80,124 @@ class Bar:
 
 
 @dataclass(frozen=True)
+class Hole:
+    """A hole through a :class:`Cylinder`, parallel to its axis.
+
+    Parameters
+    ----------
+    radius : float
+        Hole radius, m.
+    distance : float
+        Distance of the hole's axis from the disc's axis, m.
+    angle_deg : float
+        Angle of the hole in the disc's frame, counter-clockwise from its x axis, degrees.
+    fill_density : float
+        Density of what fills it, kg/m^3 (0: empty).
+    """
+
+    radius: float
+    distance: float
+    angle_deg: float = 0.0
+    fill_density: float = 0.0
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A homogeneous disc or annulus turning about its own (vertical) axis, with holes: the
+    rotor of a Newtonian calibrator.
+
+    Parameters
+    ----------
+    radius, height : float
+        Outer radius and height, m.
+    density : float
+        Density of the disc, kg/m^3.
+    x : float
+        Rotation axis along the detector axis, m.
+    y : float
+        Offset of the rotation axis from d0 along y, m.
+    z : float
+        Height of the disc's middle, m.
+    phase_offset_deg : float
+        Offset added to its angle, degrees.
+    inner_radius : float
+        Inner radius of an annulus, m.
+    holes : tuple of Hole
+        Holes through the disc.
+    """
+
+    radius: float
+    height: float
+    density: float
+    x: float
+    y: float = 0.0
+    z: float = 0.0
+    phase_offset_deg: float = 0.0
+    inner_radius: float = 0.0
+    holes: tuple[Hole, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "holes", tuple(self.holes))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[[bodies]]`` table of this body."""
+        d = dataclasses.asdict(self)
+        d["kind"] = "cylinder"
+        d["holes"] = [dataclasses.asdict(h) for h in self.holes]
+        return d
+
+
+@dataclass(frozen=True)
+class PointBody:
+    """Arbitrary point masses turning rigidly about a vertical axis.
+
+    Parameters
+    ----------
+    x_points, y_points, z_points : sequence of float
+        Positions in the body's own frame, origin on its rotation axis, m.
+    masses : sequence of float
+        Masses, kg.
+    x, y, z, phase_offset_deg : float
+        Rotation axis position (y relative to d0), m, and phase offset, degrees.
+    """
+
+    x_points: tuple[float, ...]
+    y_points: tuple[float, ...]
+    z_points: tuple[float, ...]
+    masses: tuple[float, ...]
+    x: float
+    y: float = 0.0
+    z: float = 0.0
+    phase_offset_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("x_points", "y_points", "z_points", "masses"):
+            try:
+                values = tuple(float(v) for v in getattr(self, name))
+            except (TypeError, ValueError):
+                raise ValueError(f"{name} must be a sequence of real numbers") from None
+            object.__setattr__(self, name, values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[[bodies]]`` table of this body."""
+        d = dataclasses.asdict(self)
+        d["kind"] = "points"
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in d.items()}
+
+
+Body = Union[Cylinder, PointBody]
+
+
+def _body_from_dict(data: dict[str, Any]) -> Body:
+    d = dict(data)
+    kind = d.pop("kind")
+    if kind == "cylinder":
+        holes = tuple(Hole(**h) for h in d.pop("holes", []))
+        return Cylinder(**d, holes=holes)
+    return PointBody(**d)
+
+
+@dataclass(frozen=True)
 class Setup:
     """A detector, its transmitter bars (bar 1 first) and the gravitational constant.
 
@@ -93,9 +211,11 @@ class Setup:
     bars: tuple[Bar, ...]
     gravitational_constant: float = _gravpy.G_CODATA_2018
     misalignment_deg: float = 0.0
+    bodies: tuple[Body, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bars", tuple(self.bars))
+        object.__setattr__(self, "bodies", tuple(self.bodies))
         _check_numbers("detector", self.detector)
         for name in ("gravitational_constant", "misalignment_deg"):
             value = getattr(self, name)
@@ -105,17 +225,30 @@ class Setup:
             if not isinstance(bar, Bar):
                 raise ValueError(f"bars[{i}] must be a gravpy.Bar, got {type(bar).__name__}")
             _check_numbers(f"bars[{i}]", bar)
+        for i, body in enumerate(self.bodies):
+            if not isinstance(body, (Cylinder, PointBody)):
+                raise ValueError(
+                    f"bodies[{i}] must be a gravpy.Cylinder or gravpy.PointBody, "
+                    f"got {type(body).__name__}"
+                )
+            if isinstance(body, Cylinder):
+                _check_numbers(f"bodies[{i}]", body, skip=("holes",))
+                for h, hole in enumerate(body.holes):
+                    _check_numbers(f"bodies[{i}].holes[{h}]", hole)
         _gravpy.validate_setup(self.to_dict())
 
     def to_dict(self) -> dict[str, Any]:
         """The setup in the setup-file schema (``None`` fields left out)."""
         detector = {k: v for k, v in dataclasses.asdict(self.detector).items() if v is not None}
-        return {
+        out: dict[str, Any] = {
             "gravitational_constant": self.gravitational_constant,
             "misalignment_deg": self.misalignment_deg,
             "detector": detector,
             "bars": [dataclasses.asdict(b) for b in self.bars],
         }
+        if self.bodies:
+            out["bodies"] = [b.to_dict() for b in self.bodies]
+        return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "Setup":
@@ -123,7 +256,8 @@ class Setup:
         _gravpy.validate_setup(data)
         return cls(
             detector=Detector(**data["detector"]),
-            bars=tuple(Bar(**b) for b in data["bars"]),
+            bars=tuple(Bar(**b) for b in data.get("bars", [])),
+            bodies=tuple(_body_from_dict(b) for b in data.get("bodies", [])),
             gravitational_constant=data.get("gravitational_constant", _gravpy.G_CODATA_2018),
             misalignment_deg=data.get("misalignment_deg", 0.0),
         )
@@ -166,12 +300,19 @@ class Setup:
 
     def configuration_names(self) -> list[str]:
         """Every rotation configuration of this setup, in the paper's order."""
-        return _gravpy.configuration_names(len(self.bars))
+        return _gravpy.configuration_names(self.rotor_count)
+
+    @property
+    def rotor_count(self) -> int:
+        """Number of rotating transmitters: the bars, then the bodies."""
+        return len(self.bars) + len(self.bodies)
 
 
-def _check_numbers(prefix: str, part: object) -> None:
+def _check_numbers(prefix: str, part: object, skip: tuple[str, ...] = ()) -> None:
     """Every field of a setup part is a real number (or None where optional)."""
     for f in dataclasses.fields(part):  # type: ignore[arg-type]
+        if f.name in skip:
+            continue
         value = getattr(part, f.name)
         if value is None and f.default is None:
             continue

@@ -127,6 +127,46 @@ impl Bar {
         self.mass * ((self.length.powi(2) + self.width.powi(2)) / 12.0 + ex * ex + ey * ey)
     }
 
+    /// The bar as a homogeneous cuboid in its own frame (eccentricity included).
+    pub fn cuboid(&self) -> crate::prism::Cuboid {
+        let [ex, ey] = self.eccentricity;
+        crate::prism::Cuboid {
+            lo: [
+                -0.5 * self.length + ex,
+                -0.5 * self.width + ey,
+                -0.5 * self.height,
+            ],
+            hi: [
+                0.5 * self.length + ex,
+                0.5 * self.width + ey,
+                0.5 * self.height,
+            ],
+            density: self.mass / (self.length * self.width * self.height),
+        }
+    }
+
+    /// Attraction divided by G at `p` (bar frame) by the closed form of `model`, kg/m^2.
+    pub fn closed_form_field_over_g(
+        &self,
+        model: crate::resolution::BarModel,
+        p: [f64; 3],
+    ) -> [f64; 3] {
+        use crate::resolution::BarModel;
+        let [ex, ey] = self.eccentricity;
+        match model {
+            BarModel::Rod => {
+                let half = 0.5 * self.length;
+                crate::prism::rod_field_over_g(
+                    ex - half,
+                    ex + half,
+                    self.mass,
+                    [p[0], p[1] - ey, p[2]],
+                )
+            }
+            _ => self.cuboid().field_over_g(p),
+        }
+    }
+
     /// The bar split into point masses in its own frame (long axis along x). Each point
     /// carries the mass of its quadrature weight, so the cloud integrates any smooth field
     /// over the bar's volume with the rule's accuracy.
@@ -147,6 +187,300 @@ impl Bar {
             }
         }
         cloud
+    }
+}
+
+/// A cylindrical hole through a disc, parallel to its axis, empty or filled with another
+/// material (the rotors of Newtonian calibrators).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hole {
+    /// Hole radius, m.
+    pub radius: f64,
+    /// Distance of the hole's axis from the disc's axis, m.
+    pub distance: f64,
+    /// Angle of the hole's centre in the disc's frame, counter-clockwise from its x axis, rad.
+    pub angle: f64,
+    /// Density of what fills the hole, kg/m^3 (0 for an empty hole).
+    pub fill_density: f64,
+}
+
+/// Shapes of general transmitter bodies (issue 4).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BodyShape {
+    /// A homogeneous cylinder or annulus (axis along z) with holes.
+    Cylinder {
+        /// Outer radius, m.
+        radius: f64,
+        /// Inner radius (0 for a full disc), m.
+        inner_radius: f64,
+        /// Height along z, m.
+        height: f64,
+        /// Density of the disc material, kg/m^3.
+        density: f64,
+        /// Holes through the disc.
+        holes: Vec<Hole>,
+    },
+    /// Arbitrary point masses in the body's frame (origin on the rotation axis).
+    Points(PointCloud),
+}
+
+/// How cylinders are split into point masses: Gauss-Legendre in radius and height, equal
+/// steps in azimuth (the periodic trapezoidal rule, exponentially accurate in angle).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyRule {
+    /// Across the radius.
+    pub radial: AxisRule,
+    /// Points per ring.
+    pub azimuthal: usize,
+    /// Along the height.
+    pub height: AxisRule,
+}
+
+impl Default for BodyRule {
+    fn default() -> Self {
+        Self {
+            radial: AxisRule::new(4, 6),
+            azimuthal: 96,
+            height: AxisRule::new(1, 4),
+        }
+    }
+}
+
+/// A rigid transmitter body turning about a vertical axis at (x, d0 + y, z).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// The shape.
+    pub shape: BodyShape,
+    /// Rotation axis along the detector axis, m.
+    pub x: f64,
+    /// Offset of the rotation axis from d0 along y, m.
+    pub y: f64,
+    /// Height of the body's middle above the detector's axis, m.
+    pub z: f64,
+    /// Phase offset added to the body's angle, rad.
+    pub phase_offset: f64,
+}
+
+impl Body {
+    /// Checks the fields; errors name `bodies[index].<field>`.
+    pub fn validate(&self, index: usize) -> Result<()> {
+        let f = |name: &str| format!("bodies[{index}].{name}");
+        check_finite(&f("x"), self.x, "m")?;
+        check_finite(&f("y"), self.y, "m")?;
+        check_finite(&f("z"), self.z, "m")?;
+        check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")?;
+        match &self.shape {
+            BodyShape::Cylinder {
+                radius,
+                inner_radius,
+                height,
+                density,
+                holes,
+            } => {
+                check_positive(&f("radius"), *radius, "m")?;
+                check_positive(&f("height"), *height, "m")?;
+                check_positive(&f("density"), *density, "kg/m^3")?;
+                if !(inner_radius.is_finite() && *inner_radius >= 0.0 && inner_radius < radius) {
+                    return Err(crate::error::Error::OutOfRange {
+                        field: f("inner_radius"),
+                        value: *inner_radius,
+                        allowed: format!("finite, >= 0 and below the radius {radius} m"),
+                    });
+                }
+                for (h, hole) in holes.iter().enumerate() {
+                    let g = |name: &str| format!("bodies[{index}].holes[{h}].{name}");
+                    check_positive(&g("radius"), hole.radius, "m")?;
+                    check_finite(&g("angle_deg"), hole.angle, "deg")?;
+                    if !(hole.fill_density.is_finite() && hole.fill_density >= 0.0) {
+                        return Err(crate::error::Error::OutOfRange {
+                            field: g("fill_density"),
+                            value: hole.fill_density,
+                            allowed: "finite and >= 0 kg/m^3".into(),
+                        });
+                    }
+                    let inside = hole.distance - hole.radius >= *inner_radius
+                        && hole.distance + hole.radius <= *radius;
+                    if !(hole.distance.is_finite() && inside) {
+                        return Err(crate::error::Error::OutOfRange {
+                            field: g("distance"),
+                            value: hole.distance,
+                            allowed: format!(
+                                "such that the hole lies within the disc ({inner_radius} + {r} to {radius} - {r} m)",
+                                r = hole.radius
+                            ),
+                        });
+                    }
+                }
+            }
+            BodyShape::Points(cloud) => {
+                let n = cloud.m.len();
+                if n == 0 || [cloud.x.len(), cloud.y.len(), cloud.z.len()] != [n, n, n] {
+                    return Err(crate::error::Error::OutOfRange {
+                        field: f("masses"),
+                        value: n as f64,
+                        allowed: "at least one point, with x, y, z and masses of equal length"
+                            .into(),
+                    });
+                }
+                for (name, v) in [
+                    ("x_points", &cloud.x),
+                    ("y_points", &cloud.y),
+                    ("z_points", &cloud.z),
+                ] {
+                    if let Some(bad) = v.iter().find(|v| !v.is_finite()) {
+                        check_finite(&f(name), *bad, "m")?;
+                    }
+                }
+                if let Some(bad) = cloud.m.iter().find(|m| !(m.is_finite() && **m > 0.0)) {
+                    check_positive(&f("masses"), *bad, "kg")?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Radius of the disc the body sweeps over a full turn, m.
+    pub fn swept_radius(&self) -> f64 {
+        match &self.shape {
+            BodyShape::Cylinder { radius, .. } => *radius,
+            BodyShape::Points(c) => (0..c.len())
+                .map(|i| c.x[i].hypot(c.y[i]))
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// Extent along z about the body's middle: (lowest, highest), m.
+    pub fn z_extent(&self) -> (f64, f64) {
+        match &self.shape {
+            BodyShape::Cylinder { height, .. } => (-0.5 * height, 0.5 * height),
+            BodyShape::Points(c) => {
+                c.z.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+                        (lo.min(*z), hi.max(*z))
+                    })
+            }
+        }
+    }
+
+    /// The body as point masses in its own frame.
+    pub fn point_cloud(&self, rule: &BodyRule) -> PointCloud {
+        match &self.shape {
+            BodyShape::Points(c) => c.clone(),
+            BodyShape::Cylinder {
+                radius,
+                inner_radius,
+                height,
+                density,
+                holes,
+            } => {
+                let mut cloud = PointCloud::default();
+                ring_points(
+                    &mut cloud,
+                    [0.0, 0.0],
+                    *inner_radius,
+                    *radius,
+                    *height,
+                    *density,
+                    0.0,
+                    rule,
+                );
+                for hole in holes {
+                    let centre = [
+                        hole.distance * hole.angle.cos(),
+                        hole.distance * hole.angle.sin(),
+                    ];
+                    // A hole is the disc minus its material plus the fill: a cylinder of
+                    // (fill - disc) density, negative for an empty hole.
+                    let hole_rule = BodyRule {
+                        radial: AxisRule::new(1, rule.radial.order.max(4)),
+                        azimuthal: (rule.azimuthal / 4).max(16),
+                        height: rule.height,
+                    };
+                    ring_points(
+                        &mut cloud,
+                        centre,
+                        0.0,
+                        hole.radius,
+                        *height,
+                        hole.fill_density - density,
+                        0.0,
+                        &hole_rule,
+                    );
+                }
+                cloud
+            }
+        }
+    }
+
+    /// True when a half turn maps the body onto itself, checked on its point cloud.
+    pub fn is_half_turn_symmetric(&self, rule: &BodyRule) -> bool {
+        let cloud = self.point_cloud(rule);
+        let key = |x: f64, y: f64, z: f64, m: f64| (x, y, z, m);
+        let mut a: Vec<_> = (0..cloud.len())
+            .map(|i| key(cloud.x[i], cloud.y[i], cloud.z[i], cloud.m[i]))
+            .collect();
+        let mut b: Vec<_> = (0..cloud.len())
+            .map(|i| key(-cloud.x[i], -cloud.y[i], cloud.z[i], cloud.m[i]))
+            .collect();
+        let order = |p: &(f64, f64, f64, f64), q: &(f64, f64, f64, f64)| {
+            (p.0, p.1, p.2)
+                .partial_cmp(&(q.0, q.1, q.2))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        };
+        a.sort_by(order);
+        b.sort_by(order);
+        let scale = self.swept_radius().max(f64::MIN_POSITIVE);
+        a.iter().zip(&b).all(|(p, q)| {
+            (p.0 - q.0).abs() <= 1e-12 * scale
+                && (p.1 - q.1).abs() <= 1e-12 * scale
+                && (p.2 - q.2).abs() <= 1e-12 * scale
+                && (p.3 - q.3).abs() <= 1e-12 * p.3.abs()
+        })
+    }
+
+    /// z-moment of inertia about the rotation axis, kg m^2.
+    pub fn moment_of_inertia_z(&self) -> f64 {
+        let c = self.point_cloud(&BodyRule::default());
+        (0..c.len())
+            .map(|i| c.m[i] * (c.x[i].powi(2) + c.y[i].powi(2)))
+            .sum()
+    }
+
+    /// Total mass, kg.
+    pub fn mass(&self) -> f64 {
+        self.point_cloud(&BodyRule::default()).total_mass()
+    }
+}
+
+/// Adds the points of an annulus (inner..outer radius, `height`, `density`) centred at
+/// `centre` in the xy plane to `cloud`; `phase` turns the azimuthal grid.
+#[allow(clippy::too_many_arguments)]
+fn ring_points(
+    cloud: &mut PointCloud,
+    centre: [f64; 2],
+    inner: f64,
+    outer: f64,
+    height: f64,
+    density: f64,
+    phase: f64,
+    rule: &BodyRule,
+) {
+    let (rs, wr) = rule.radial.nodes_on(inner, outer);
+    let (zs, wz) = rule.height.nodes_symmetric(0.5 * height);
+    let n = rule.azimuthal.max(1);
+    let dtheta = 2.0 * std::f64::consts::PI / n as f64;
+    for (r, wri) in rs.iter().zip(&wr) {
+        for j in 0..n {
+            let theta = phase + dtheta * j as f64;
+            for (z, wzi) in zs.iter().zip(&wz) {
+                cloud.x.push(centre[0] + r * theta.cos());
+                cloud.y.push(centre[1] + r * theta.sin());
+                cloud.z.push(*z);
+                // Area element r dr dtheta.
+                cloud.m.push(density * r * wri * dtheta * wzi);
+            }
+        }
     }
 }
 
@@ -182,6 +516,43 @@ mod tests {
             .map(|i| c.m[i] * (c.x[i].powi(2) + c.y[i].powi(2)))
             .sum();
         assert!((izz - b.moment_of_inertia_z()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn disc_with_holes_has_the_right_mass_and_inertia() {
+        let (radius, height, rho) = (0.1, 0.02, 2700.0);
+        let hole = |angle: f64| Hole {
+            radius: 0.01,
+            distance: 0.06,
+            angle,
+            fill_density: 0.0,
+        };
+        let body = Body {
+            shape: BodyShape::Cylinder {
+                radius,
+                inner_radius: 0.0,
+                height,
+                density: rho,
+                holes: vec![hole(0.0), hole(std::f64::consts::PI)],
+            },
+            x: 0.5,
+            y: 0.0,
+            z: 0.0,
+            phase_offset: 0.0,
+        };
+        let pi = std::f64::consts::PI;
+        let hole_mass = rho * pi * 0.01f64.powi(2) * height;
+        let mass = rho * pi * radius * radius * height - 2.0 * hole_mass;
+        assert!((body.mass() - mass).abs() < 1e-12 * mass);
+        let inertia = 0.5 * rho * pi * radius.powi(4) * height
+            - 2.0 * hole_mass * (0.5 * 0.01f64.powi(2) + 0.06f64.powi(2));
+        assert!((body.moment_of_inertia_z() - inertia).abs() < 1e-10 * inertia);
+        assert!(body.is_half_turn_symmetric(&BodyRule::default()));
+        let mut three = body.clone();
+        if let BodyShape::Cylinder { holes, .. } = &mut three.shape {
+            *holes = (0..3).map(|k| hole(2.0 * pi * k as f64 / 3.0)).collect();
+        }
+        assert!(!three.is_half_turn_symmetric(&BodyRule::default()));
     }
 
     #[test]

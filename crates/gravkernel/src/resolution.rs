@@ -1,6 +1,6 @@
 //! Numerical resolution: how finely bars, detector and the turn are sampled.
 
-use crate::bodies::BarRule;
+use crate::bodies::{BarRule, BodyRule};
 use crate::detector::{DetectorModel, DetectorRule};
 use crate::error::{check_count, Error, Result};
 use crate::quadrature::AxisRule;
@@ -14,6 +14,19 @@ pub const MAX_ANGLES: usize = 65_536;
 /// Largest number of point-pair interactions accepted for one distance (about an hour of work
 /// on a laptop); larger requests are refused up front with the estimate.
 pub const MAX_INTERACTIONS_PER_DISTANCE: f64 = 1e13;
+
+/// How bars are integrated (DESIGN.md §2.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BarModel {
+    /// Point masses at the nodes of the bar rule (the paper's method, App. B).
+    #[default]
+    Points,
+    /// The exact closed-form field of the homogeneous cuboid (Nagy et al. 2000).
+    Prism,
+    /// The closed-form field of a thin rod on the bar's axis (cheap, ignores the cross-section).
+    Rod,
+}
 
 /// Everything that sets the numerical error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -29,6 +42,12 @@ pub struct Resolution {
     pub angles: usize,
     /// Use the half-turn symmetry of a symmetric bar: sample half a turn and repeat it.
     pub half_turn_symmetry: bool,
+    /// Point masses, exact prism or thin rod for the bars (other bodies are point clouds).
+    #[serde(default)]
+    pub bar_model: BarModel,
+    /// How discs and cylinders are split into point masses.
+    #[serde(default)]
+    pub body: BodyRule,
 }
 
 impl Resolution {
@@ -49,6 +68,12 @@ impl Resolution {
             model: DetectorModel::Volume,
             angles: 64,
             half_turn_symmetry: true,
+            bar_model: BarModel::Points,
+            body: BodyRule {
+                radial: AxisRule::new(4, 6),
+                azimuthal: 96,
+                height: AxisRule::new(1, 4),
+            },
         }
     }
 
@@ -69,6 +94,12 @@ impl Resolution {
             model: DetectorModel::Volume,
             angles: 64,
             half_turn_symmetry: true,
+            bar_model: BarModel::Points,
+            body: BodyRule {
+                radial: AxisRule::new(4, 6),
+                azimuthal: 96,
+                height: AxisRule::new(1, 4),
+            },
         }
     }
 
@@ -97,6 +128,9 @@ impl Resolution {
             .height
             .validate("resolution.detector.height")?;
         check_count("resolution.angles", self.angles, 2, MAX_ANGLES)?;
+        self.body.radial.validate("resolution.body.radial")?;
+        self.body.height.validate("resolution.body.height")?;
+        check_count("resolution.body.azimuthal", self.body.azimuthal, 1, 100_000)?;
         let bar_points = self.bar.points();
         let nodes = self.detector_nodes();
         if bar_points > MAX_BODY_POINTS {

@@ -62,5 +62,10 @@ impl Response {
 /// Gravitational-wave luminosity of a bar turning at `omega` (rad/s),
 /// L = 32/5 G/c^5 Omega^6 I_z^2 (paper App. C, Eq. 5).
 pub fn gravitational_wave_power(bar: &Bar, omega: f64, g: f64) -> f64 {
-    32.0 / 5.0 * g / SPEED_OF_LIGHT.powi(5) * omega.powi(6) * bar.moment_of_inertia_z().powi(2)
+    gravitational_wave_power_of_inertia(bar.moment_of_inertia_z(), omega, g)
+}
+
+/// The same luminosity for any rotor of z-moment of inertia `i_z` (kg m^2).
+pub fn gravitational_wave_power_of_inertia(i_z: f64, omega: f64, g: f64) -> f64 {
+    32.0 / 5.0 * g / SPEED_OF_LIGHT.powi(5) * omega.powi(6) * i_z.powi(2)
 }

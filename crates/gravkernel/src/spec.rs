@@ -5,7 +5,7 @@
 //! back to a default.
 
 use crate::beam::FreeFreeBeam;
-use crate::bodies::Bar;
+use crate::bodies::{Bar, Body, BodyShape, Hole, PointCloud};
 use crate::error::{Error, Result};
 use crate::setup::{Setup, G_CODATA_2018};
 use serde::{Deserialize, Serialize};
@@ -67,6 +67,187 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
+/// `[[bodies.holes]]`: a hole through a disc, parallel to its axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoleSpec {
+    /// Radius, m.
+    pub radius: f64,
+    /// Distance of the hole's axis from the disc's axis, m.
+    pub distance: f64,
+    /// Angle of the hole in the disc's frame, degrees.
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Density of the fill, kg/m^3 (0: empty).
+    #[serde(default)]
+    pub fill_density: f64,
+}
+
+/// `[[bodies]]`: a general rigid transmitter turning about a vertical axis.
+/// `kind = "cylinder"` (radius, height, density, optional inner_radius and holes) or
+/// `kind = "points"` (x_points, y_points, z_points, masses in the body's frame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// `cylinder` or `points`.
+    pub kind: String,
+    /// Rotation axis along the detector axis, m.
+    pub x: f64,
+    /// Offset of the rotation axis from d0 along y, m.
+    #[serde(default)]
+    pub y: f64,
+    /// Height of the body's middle, m.
+    #[serde(default)]
+    pub z: f64,
+    /// Phase offset, degrees.
+    #[serde(default)]
+    pub phase_offset_deg: f64,
+    /// Cylinder: outer radius, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Cylinder: inner radius, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_radius: Option<f64>,
+    /// Cylinder: height, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    /// Cylinder: density, kg/m^3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Cylinder: holes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub holes: Vec<HoleSpec>,
+    /// Points: x in the body's frame, m.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub x_points: Vec<f64>,
+    /// Points: y in the body's frame, m.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub y_points: Vec<f64>,
+    /// Points: z in the body's frame, m.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub z_points: Vec<f64>,
+    /// Points: masses, kg.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub masses: Vec<f64>,
+}
+
+impl BodySpec {
+    fn build(&self, index: usize) -> Result<Body> {
+        let need = |v: Option<f64>, key: &str| {
+            v.ok_or_else(|| {
+                Error::SetupFile(format!(
+                    "bodies[{index}]: kind = \"{}\" needs `{key}`",
+                    self.kind
+                ))
+            })
+        };
+        let forbid = |present: bool, key: &str| {
+            if present {
+                Err(Error::SetupFile(format!(
+                    "bodies[{index}]: `{key}` does not apply to kind = \"{}\"",
+                    self.kind
+                )))
+            } else {
+                Ok(())
+            }
+        };
+        let shape = match self.kind.as_str() {
+            "cylinder" => {
+                forbid(!self.masses.is_empty() || !self.x_points.is_empty(), "x_points/masses")?;
+                BodyShape::Cylinder {
+                    radius: need(self.radius, "radius")?,
+                    inner_radius: self.inner_radius.unwrap_or(0.0),
+                    height: need(self.height, "height")?,
+                    density: need(self.density, "density")?,
+                    holes: self
+                        .holes
+                        .iter()
+                        .map(|h| Hole {
+                            radius: h.radius,
+                            distance: h.distance,
+                            angle: h.angle_deg.to_radians(),
+                            fill_density: h.fill_density,
+                        })
+                        .collect(),
+                }
+            }
+            "points" => {
+                forbid(self.radius.is_some() || self.density.is_some(), "radius/density")?;
+                forbid(!self.holes.is_empty(), "holes")?;
+                BodyShape::Points(PointCloud {
+                    x: self.x_points.clone(),
+                    y: self.y_points.clone(),
+                    z: self.z_points.clone(),
+                    m: self.masses.clone(),
+                })
+            }
+            other => {
+                return Err(Error::SetupFile(format!(
+                    "bodies[{index}].kind = \"{other}\" is not allowed: use \"cylinder\" or \"points\" (bars go in [[bars]])"
+                )))
+            }
+        };
+        Ok(Body {
+            shape,
+            x: self.x,
+            y: self.y,
+            z: self.z,
+            phase_offset: self.phase_offset_deg.to_radians(),
+        })
+    }
+
+    fn from_body(b: &Body) -> Self {
+        let mut spec = BodySpec {
+            kind: String::new(),
+            x: b.x,
+            y: b.y,
+            z: b.z,
+            phase_offset_deg: b.phase_offset.to_degrees(),
+            radius: None,
+            inner_radius: None,
+            height: None,
+            density: None,
+            holes: Vec::new(),
+            x_points: Vec::new(),
+            y_points: Vec::new(),
+            z_points: Vec::new(),
+            masses: Vec::new(),
+        };
+        match &b.shape {
+            BodyShape::Cylinder {
+                radius,
+                inner_radius,
+                height,
+                density,
+                holes,
+            } => {
+                spec.kind = "cylinder".into();
+                spec.radius = Some(*radius);
+                spec.inner_radius = Some(*inner_radius);
+                spec.height = Some(*height);
+                spec.density = Some(*density);
+                spec.holes = holes
+                    .iter()
+                    .map(|h| HoleSpec {
+                        radius: h.radius,
+                        distance: h.distance,
+                        angle_deg: h.angle.to_degrees(),
+                        fill_density: h.fill_density,
+                    })
+                    .collect();
+            }
+            BodyShape::Points(c) => {
+                spec.kind = "points".into();
+                spec.x_points = c.x.clone();
+                spec.y_points = c.y.clone();
+                spec.z_points = c.z.clone();
+                spec.masses = c.m.clone();
+            }
+        }
+        spec
+    }
+}
+
 /// A whole setup file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,7 +261,11 @@ pub struct SetupSpec {
     /// The detector.
     pub detector: DetectorSpec,
     /// The bars.
+    #[serde(default)]
     pub bars: Vec<BarSpec>,
+    /// General bodies, after the bars.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySpec>,
 }
 
 impl SetupSpec {
@@ -150,6 +335,12 @@ impl SetupSpec {
                     eccentricity: [b.eccentricity_x, b.eccentricity_y],
                 })
                 .collect(),
+            bodies: self
+                .bodies
+                .iter()
+                .enumerate()
+                .map(|(i, b)| b.build(i))
+                .collect::<Result<_>>()?,
             gravitational_constant: self.gravitational_constant.unwrap_or(G_CODATA_2018),
             misalignment: self.misalignment_deg.to_radians(),
         };
@@ -188,6 +379,7 @@ impl SetupSpec {
                     eccentricity_y: b.eccentricity[1],
                 })
                 .collect(),
+            bodies: setup.bodies.iter().map(BodySpec::from_body).collect(),
         }
     }
 }
@@ -198,6 +390,7 @@ fn field_at(text: &str, line: usize) -> String {
     let lines: Vec<&str> = text.lines().collect();
     let mut table = String::new();
     let mut bars = 0usize;
+    let mut bodies = 0usize;
     for l in lines.iter().take(line) {
         let t = l.trim();
         if t.starts_with("[[") {
@@ -205,6 +398,9 @@ fn field_at(text: &str, line: usize) -> String {
             if name == "bars" {
                 bars += 1;
                 table = format!("bars[{}]", bars - 1);
+            } else if name == "bodies" {
+                bodies += 1;
+                table = format!("bodies[{}]", bodies - 1);
             } else {
                 table = name.to_string();
             }

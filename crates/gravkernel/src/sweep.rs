@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::harmonics;
 use crate::kernel::{self, PackedNodes};
 use crate::modes::Mode;
-use crate::resolution::Resolution;
+use crate::resolution::{BarModel, Resolution};
 use crate::response::Response;
 use crate::setup::Setup;
 use nalgebra::Vector3;
@@ -24,7 +24,8 @@ use std::ops::ControlFlow;
 pub struct Engine {
     setup: Setup,
     resolution: Resolution,
-    nodes: PackedNodes,
+    nodes: DetectorNodes,
+    packed: PackedNodes,
     clouds: Vec<PointCloud>,
 }
 
@@ -56,15 +57,14 @@ impl Engine {
             resolution.model,
             &resolution.detector,
         );
-        let clouds = setup
-            .bars
-            .iter()
-            .map(|b| b.point_cloud(&resolution.bar))
+        let clouds = (0..setup.rotor_count())
+            .map(|k| setup.point_cloud(k, &resolution.bar, &resolution.body))
             .collect();
         Ok(Self {
             setup,
             resolution,
-            nodes: PackedNodes::new(&nodes),
+            packed: PackedNodes::new(&nodes),
+            nodes,
             clouds,
         })
     }
@@ -113,20 +113,26 @@ impl Engine {
             .flat_map(|(k, &m)| (0..m).map(move |j| (k, j)))
             .collect();
         let g = self.setup.gravitational_constant;
+        let model = self.resolution.bar_model;
         let values: Vec<f64> = tasks
             .par_iter()
             .map_init(PointCloud::default, |placed, &(k, j)| {
                 let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-                let centre = Vector3::from(self.setup.centre(k, d0));
-                self.clouds[k].place_into(angle, centre, placed);
-                g * kernel::modal_sum(&self.nodes, placed)
+                let centre = self.setup.centre(k, d0);
+                if model == BarModel::Points || k >= self.setup.bars.len() {
+                    self.clouds[k].place_into(angle, Vector3::from(centre), placed);
+                    g * kernel::modal_sum(&self.packed, placed)
+                } else {
+                    g * self.closed_form_sum(k, centre, angle)
+                }
             })
             .collect();
         if let Some(j) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::NonFinite(format!(
-                "the modal force of bars[{}] at d0 = {d0} m is {} (geometry outside the range \
+                "the modal force of {} at d0 = {d0} m is {} (geometry outside the range \
                  the kernel resolves?)",
-                tasks[j].0, values[j]
+                self.setup.rotor_label(tasks[j].0),
+                values[j]
             )));
         }
         let mut samples = Vec::with_capacity(computed.len());
@@ -137,6 +143,24 @@ impl Engine {
             start += m;
         }
         Ok(samples)
+    }
+
+    /// The projected sum for bar `k` at `centre` turned by `angle`, from the bar's closed-form
+    /// field: each node is taken into the bar's frame, and the field back out of it.
+    fn closed_form_sum(&self, k: usize, centre: [f64; 3], angle: f64) -> f64 {
+        let bar = &self.setup.bars[k];
+        let (s, c) = angle.sin_cos();
+        let nodes = &self.nodes;
+        (0..nodes.len())
+            .map(|i| {
+                let (dx, dy) = (nodes.x[i] - centre[0], nodes.y[i] - centre[1]);
+                let p = [c * dx + s * dy, -s * dx + c * dy, nodes.z[i] - centre[2]];
+                let gb = bar.closed_form_field_over_g(self.resolution.bar_model, p);
+                let gx = c * gb[0] - s * gb[1];
+                let gy = s * gb[0] + c * gb[1];
+                nodes.px[i] * gx + nodes.py[i] * gy + nodes.pz[i] * gb[2]
+            })
+            .sum()
     }
 
     /// Coefficients `[k][n]` of each bar's modal force over its own angle at `d0`.
@@ -202,7 +226,7 @@ impl Sweep {
                 reason: format!("the setup has {} bar(s)", a.len()),
             });
         }
-        let offsets: Vec<f64> = (0..setup.bars.len())
+        let offsets: Vec<f64> = (0..setup.rotor_count())
             .map(|k| setup.phase_offset(k))
             .collect();
         Ok(config.combine(n, &a, &offsets))

@@ -41,7 +41,7 @@ pub fn sweep<'py>(
     let distances = d0.as_slice()?.to_vec();
     let configs: Vec<Configuration> = configs
         .iter()
-        .map(|c| Configuration::parse(c, setup.bars.len()))
+        .map(|c| Configuration::parse(c, setup.rotor_count()))
         .collect::<Result<_, _>>()
         .map_err(KernelError)?;
     let max_n = resolution.angles / 2;
@@ -111,7 +111,7 @@ pub fn sweep<'py>(
         PyArray1::from_vec(py, responses.iter().map(f).collect()).reshape(shape)
     };
     let out = PyDict::new(py);
-    let bars = setup.bars.len();
+    let bars = setup.rotor_count();
     let nall = max_n + 1;
     let flat: Vec<Complex64> = sweep
         .coefficients

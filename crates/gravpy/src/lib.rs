@@ -51,7 +51,7 @@ fn check_distance(setup: &Bound<'_, PyAny>, d0: f64) -> PyResult<()> {
 #[pyfunction]
 fn min_distances(setup: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let setup = setup_from_py(setup)?;
-    Ok((0..setup.bars.len())
+    Ok((0..setup.rotor_count())
         .map(|i| setup.min_distance(i))
         .collect())
 }
@@ -97,23 +97,24 @@ fn detector_properties<'py>(
     Ok(out)
 }
 
-/// Gravitational-wave power (W) of bar `bar` turning at `omega` (rad/s), paper App. C.
+/// Gravitational-wave power (W) of rotor `bar` (bars first, then bodies) turning at `omega`
+/// (rad/s), paper App. C.
 #[pyfunction]
 fn gravitational_wave_power(setup: &Bound<'_, PyAny>, bar: usize, omega: f64) -> PyResult<f64> {
     let setup = setup_from_py(setup)?;
-    let b = setup.bars.get(bar).ok_or_else(|| {
-        pyo3::exceptions::PyValueError::new_err(format!(
-            "bar = {bar} is not allowed: the setup has {} bar(s), numbered from 0",
-            setup.bars.len()
-        ))
-    })?;
+    if bar >= setup.rotor_count() {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "bar = {bar} is not allowed: the setup has {} rotor(s), numbered from 0",
+            setup.rotor_count()
+        )));
+    }
     if !(omega.is_finite() && omega > 0.0) {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
             "omega = {omega} is not allowed: it must be finite and > 0 rad/s"
         )));
     }
-    Ok(gravkernel::gravitational_wave_power(
-        b,
+    Ok(gravkernel::response::gravitational_wave_power_of_inertia(
+        setup.moment_of_inertia_z(bar),
         omega,
         setup.gravitational_constant,
     ))
