@@ -90,17 +90,12 @@ impl Engine {
     pub fn angular_samples(&self, d0: f64) -> Result<Vec<Vec<f64>>> {
         self.setup.check_distance(d0)?;
         let n = self.resolution.angles;
-        // Angles computed per bar: half a turn when the bar maps onto itself under a half
-        // turn (its force then repeats with period pi), else the full turn.
-        let computed: Vec<usize> = self
-            .setup
-            .bars
-            .iter()
-            .map(|b| {
-                if self.resolution.half_turn_symmetry
-                    && n.is_multiple_of(2)
-                    && b.is_half_turn_symmetric()
-                {
+        // Angles computed per rotor: half a turn when it maps onto itself under a half turn
+        // (its force then repeats with period pi), else the full turn.
+        let computed: Vec<usize> = (0..self.setup.rotor_count())
+            .map(|k| {
+                let symmetric = self.setup.is_half_turn_symmetric(k, &self.resolution.body);
+                if self.resolution.half_turn_symmetry && n.is_multiple_of(2) && symmetric {
                     n / 2
                 } else {
                     n
