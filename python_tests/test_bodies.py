@@ -160,3 +160,30 @@ def test_a_disc_setup_round_trips_through_toml() -> None:
                                                              holes=(Hole(0.02, 0.09),)),))
     with pytest.raises(ValueError, match="would hit the detector"):
         gravpy.sweep(s, [0.05], configs=["CCW-off"])
+
+
+def test_error_estimate_bounds_the_real_error_of_the_default_point_model() -> None:
+    d0 = [0.29, 0.3, 0.45, 0.6]
+    configs = ["CCW-CW", "CCW-CCW"]
+    points = gravpy.sweep(d0=d0, configs=configs, error_estimate=True)
+    prism = gravpy.sweep(d0=d0, configs=configs, resolution=Resolution.default().replace(bar_model="prism"))
+    assert points.gamma_error is not None
+    real = np.abs(points.gamma - prism.gamma)
+    assert np.all(real <= points.gamma_error)
+    # ... and is tight enough to be useful: the default is converged far beyond 1e-4.
+    assert np.max(points.gamma_error / np.abs(points.gamma)) < 1e-5
+
+
+def test_a_coarse_resolution_warns_that_its_error_exceeds_the_tolerance() -> None:
+    coarse = Resolution.paper().replace(bar_length=AxisRule(10, 1))
+    with pytest.warns(gravpy.NumericalAccuracyWarning, match="refine the resolution"):
+        gravpy.sweep(d0=[0.3], configs=["CCW-CW"], resolution=coarse, error_estimate=True)
+
+
+def test_convergence_study_reports_every_axis_below_the_stated_tolerance() -> None:
+    rows = gravpy.convergence_study(d0=(0.3,), configs=["CCW-CW"], harmonics=(2,))
+    axes = {r.axis for r in rows}
+    assert set(gravpy.resolution.RESOLUTION_AXES) | {"coarsened", "prism"} == axes
+    for r in rows:
+        if r.axis != "coarsened":
+            assert r.max_rel_change < 1e-4, r

@@ -25,7 +25,19 @@ from .paper import (
 )
 from .resolution import AxisRule, BodyRule, Resolution
 from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, load_setup, paper_setup
-from .sweep import SweepResult, sweep
+from .numerics import ConvergenceRow, convergence_study
+from .sweep import NumericalAccuracyWarning, SweepResult, sweep
+from .budget import Budget, BudgetRow, Systematics, measurement_budget, paper_budget
+from .sdof import SdofFit, SweepData, fit_sdof, read_sweep_csv, synthetic_sweep, write_sweep_csv
+from .uncertainty import UncertainInput, UncertaintyResult, model_uncertainty, paper_inputs
+from .estimate import (
+    GEstimate,
+    Measurement,
+    estimate_g,
+    read_measurements_csv,
+    synthetic_campaign,
+    write_measurements_csv,
+)
 
 __all__ = [
     "__version__",
@@ -43,6 +55,9 @@ __all__ = [
     "Resolution",
     "SweepResult",
     "sweep",
+    "NumericalAccuracyWarning",
+    "ConvergenceRow",
+    "convergence_study",
     "PowerLawFit",
     "fit_power_law",
     "interpolate_phase",
@@ -53,4 +68,25 @@ __all__ = [
     "SpectrumLine",
     "spectrum",
     "gravitational_wave_power",
+    "UncertainInput",
+    "UncertaintyResult",
+    "model_uncertainty",
+    "paper_inputs",
+    "Budget",
+    "BudgetRow",
+    "Systematics",
+    "measurement_budget",
+    "paper_budget",
+    "SweepData",
+    "SdofFit",
+    "fit_sdof",
+    "read_sweep_csv",
+    "write_sweep_csv",
+    "synthetic_sweep",
+    "Measurement",
+    "GEstimate",
+    "estimate_g",
+    "read_measurements_csv",
+    "write_measurements_csv",
+    "synthetic_campaign",
 ]

@@ -11,6 +11,7 @@ import importlib
 import json
 import os
 import sys
+import warnings
 from typing import Any, NoReturn, Optional, Sequence
 
 import numpy as np
@@ -28,7 +29,7 @@ __all__ = ["main", "build_parser"]
 #: its sub-parsers with ``parents=[common]`` and ``set_defaults(run=fn)``, where
 #: ``fn(args, setup, resolution, progress) -> dict`` prints the human-readable output (when
 #: ``args.json`` is false) and returns what ``--json`` writes.
-_COMMAND_MODULES: tuple[str, ...] = ()
+_COMMAND_MODULES: tuple[str, ...] = ("cli_analysis", "cli_numerics")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -50,6 +51,7 @@ def _common_options() -> _Parser:
         help="base resolution: converged default, or the paper's 396 bar elements (default: %(default)s)",
     )
     res.add_argument("--model", choices=["1d", "3d"], help="detector model (default: 3d)")
+    res.add_argument("--bar-model", choices=["points", "prism", "rod"], help="bars as point masses, exact prisms or thin rods (default: points)")
     res.add_argument("--bar-cells", type=int, metavar="N", help="cells along each bar")
     res.add_argument("--bar-order", type=int, metavar="N", help="Gauss-Legendre points per bar cell")
     res.add_argument("--bar-cross", type=int, metavar="N", help="Gauss-Legendre points across a bar's width and height")
@@ -84,6 +86,8 @@ def build_parser() -> argparse.ArgumentParser:
     force.add_argument("--d0", type=float, required=True, action="append", metavar="M", help="distance, m (repeatable)")
     force.add_argument("--harmonic", type=int, action="append", metavar="N", help="harmonic n (repeatable; default: 2 and 4)")
     force.add_argument("--config", action="append", metavar="NAME", help="configuration, e.g. CW-CCW (repeatable; default: all)")
+    force.add_argument("--mode", default="bending1", choices=["bending1", "bending2", "bending3", "translation", "rotation"], help="detector mode (default: %(default)s)")
+    force.add_argument("--error-estimate", action="store_true", help="add gamma_error, the estimated discretisation error (each resolution axis refined twofold)")
 
     spec = sub.add_parser("spectrum", parents=[common], help="harmonic amplitudes 0..16 relative to the static value (Fig. 2a)")
     spec.set_defaults(run=_run_spectrum)
@@ -104,6 +108,8 @@ def _resolution(args: argparse.Namespace) -> Resolution:
     changes: dict[str, Any] = {}
     if args.model:
         changes["model"] = args.model
+    if args.bar_model:
+        changes["bar_model"] = args.bar_model
     if args.angles is not None:
         changes["angles"] = args.angles
     if args.bar_cells is not None or args.bar_order is not None:
@@ -161,15 +167,21 @@ def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress
         resolution=res,
         threads=args.threads,
         progress=progress,
+        mode=args.mode,
+        error_estimate=args.error_estimate,
     )
     records = result.records()
     if not args.json:
+        extra = [k for k in ("velocity_amplitude", "displacement_amplitude", "power", "gamma_error")
+                 if records and k in records[0]]
+        names = {"velocity_amplitude": "v (m/s)", "displacement_amplitude": "x (m)",
+                 "power": "P (W)", "gamma_error": "dGamma"}
         print(f"{'config':<9} {'n':>2} {'d0 (m)':>8} {'|F_n| (N)':>11} {'phase':>8} {'|Gamma|':>11} "
-              f"{'v (m/s)':>10} {'x (m)':>10} {'P (W)':>10}")
+              + " ".join(f"{names[k]:>10}" for k in extra))
         for r in records:
             print(f"{r['config']:<9} {r['harmonic']:>2} {r['d0']:8.4f} {r['force_amplitude']:11.4e} "
-                  f"{r['force_phase_deg']:7.2f}° {r['gamma_abs']:11.5e} {r['velocity_amplitude']:10.3e} "
-                  f"{r['displacement_amplitude']:10.3e} {r['power']:10.3e}")
+                  f"{r['force_phase_deg']:7.2f}° {r['gamma_abs']:11.5e} "
+                  + " ".join(f"{r[k]:10.3e}" for k in extra))
     return {"results": records}
 
 
@@ -193,6 +205,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """Run the CLI; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    # Warnings (e.g. a numerical error above tolerance) as one plain line, no source excerpt.
+    warnings.formatwarning = lambda message, category, *rest, **kw: (
+        f"gravpy: warning: {message}\n"
+    )
     if args.command is None:
         parser.print_help()
         return 2

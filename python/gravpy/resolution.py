@@ -160,6 +160,26 @@ class Resolution:
         rule: AxisRule = getattr(self, axis)
         return self.replace(**{axis: AxisRule(rule.cells * factor, rule.order)})
 
+    def coarsened(self) -> "Resolution":
+        """A copy about half as fine on every axis (half the cells, or one point less per
+        cell where there is a single cell; half the angles): the second evaluation behind the
+        error estimates of :func:`gravpy.sweep`."""
+
+        def half(rule: AxisRule) -> AxisRule:
+            if rule.cells >= 2:
+                return AxisRule(rule.cells // 2, rule.order)
+            return AxisRule(1, max(1, rule.order - 1))
+
+        return self.replace(
+            bar_length=half(self.bar_length),
+            bar_width=half(self.bar_width),
+            bar_height=half(self.bar_height),
+            detector_length=half(self.detector_length),
+            detector_width=half(self.detector_width),
+            detector_height=half(self.detector_height),
+            angles=max(2, self.angles // 2),
+        )
+
     @property
     def bar_points(self) -> int:
         """Point masses per bar."""

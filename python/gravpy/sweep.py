@@ -3,6 +3,7 @@ them by superposition (DESIGN.md §2.5), and the detector response (§2.6)."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any, Iterable, Optional, Sequence, Union
 
@@ -13,7 +14,11 @@ from . import _gravpy
 from .resolution import Resolution
 from .setups import Setup, paper_setup
 
-__all__ = ["SweepResult", "sweep"]
+__all__ = ["SweepResult", "sweep", "NumericalAccuracyWarning"]
+
+
+class NumericalAccuracyWarning(UserWarning):
+    """A result whose estimated discretisation error exceeds the requested tolerance."""
 
 FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
@@ -50,6 +55,11 @@ class SweepResult:
         (configuration, distance): the n = 0 modal force of the turning bars, N.
     bar_coefficients : complex ndarray
         (distance, bar, n = 0..angles/2): each bar's coefficients over its own angle.
+    gamma_error : ndarray or None
+        With ``error_estimate=True``: the estimated discretisation error of ``gamma``, kg/m^2:
+        the sum over resolution axes of |Gamma(axis refined twofold) - Gamma|. The rules
+        converge fast, so the refined values are far more accurate than the base one and each
+        difference measures that axis's error; the errors of a tensor-product rule add.
     """
 
     setup: Setup
@@ -67,6 +77,7 @@ class SweepResult:
     static_force: FloatArray
     bar_coefficients: ComplexArray
     mode: str = "bending1"
+    gamma_error: Optional[FloatArray] = None
 
     def index(self, config: str, harmonic: int) -> tuple[int, int]:
         """Axis-0 and axis-1 indices of ``config`` and ``harmonic``."""
@@ -113,6 +124,8 @@ class SweepResult:
                         row["displacement_amplitude"] = float(self.displacement_amplitude[i, j, k])
                     if self.power is not None:
                         row["power"] = float(self.power[i, j, k])
+                    if self.gamma_error is not None:
+                        row["gamma_error"] = float(self.gamma_error[i, j, k])
                     rows.append(row)
         return rows
 
@@ -134,6 +147,8 @@ def sweep(
     threads: Optional[int] = None,
     progress: bool = False,
     mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = "bending1",
+    error_estimate: bool = False,
+    tolerance: float = 1e-4,
 ) -> SweepResult:
     """Compute the modal force harmonics and detector response over distances d0.
 
@@ -157,6 +172,12 @@ def sweep(
         Detector mode to project on: ``"bending1"`` (default, the paper's), ``"bending2"``,
         ``"bending3"``, ``"translation"``, ``"rotation"``, or samples ``(x, U)`` of your own
         shape (x from 0 to the detector length, m), interpolated by a cubic spline.
+    error_estimate : bool
+        Also evaluate with each resolution axis refined twofold (about 15 times the cost) and
+        report ``gamma_error``; warns (``NumericalAccuracyWarning``) where it exceeds
+        ``tolerance`` relative to |Gamma|.
+    tolerance : float
+        Relative error above which ``error_estimate`` warns.
 
     Returns
     -------
@@ -213,6 +234,23 @@ def sweep(
     finally:
         if bar is not None:
             bar.close()
+    gamma_error = None
+    if error_estimate:
+        from .resolution import RESOLUTION_AXES
+
+        gamma_error = np.zeros(raw["gamma"].shape)
+        for axis in RESOLUTION_AXES:
+            fine = sweep(setup, distances, configs=names, harmonics=harmonic_list,
+                         resolution=resolution.refined(axis), threads=threads, mode=mode)
+            gamma_error += np.abs(fine.gamma - raw["gamma"])
+        worst = float(np.max(gamma_error / np.abs(raw["gamma"])))
+        if worst > tolerance:
+            warnings.warn(
+                f"estimated relative error of Gamma is {worst:.2e}, above the tolerance "
+                f"{tolerance:.0e}: refine the resolution",
+                NumericalAccuracyWarning,
+                stacklevel=2,
+            )
     return SweepResult(
         setup=setup,
         resolution=resolution,
@@ -229,4 +267,5 @@ def sweep(
         static_force=raw["static_force"],
         bar_coefficients=raw["bar_coefficients"],
         mode=mode_name if mode_name is not None else "sampled",
+        gamma_error=gamma_error,
     )

@@ -128,14 +128,14 @@ pub fn sweep<'py>(
     )?;
     out.set_item("coefficient", complex(|r| r.coefficient)?)?;
     out.set_item("gamma", complex(|r| r.gamma)?)?;
-    out.set_item("velocity", complex(|r| r.velocity)?)?;
     out.set_item("force_amplitude", real(|r| r.force_amplitude)?)?;
     out.set_item("force_phase", real(|r| r.force_phase)?)?;
-    out.set_item(
-        "displacement_amplitude",
-        real(|r| r.displacement_amplitude)?,
-    )?;
-    out.set_item("power", real(|r| r.power)?)?;
+    if first_mode {
+        out.set_item("velocity", complex(|r| r.velocity)?)?;
+        let displacement = real(|r| r.displacement_amplitude)?;
+        out.set_item("displacement_amplitude", displacement)?;
+        out.set_item("power", real(|r| r.power)?)?;
+    }
     Ok(out)
 }
 

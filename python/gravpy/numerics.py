@@ -1,0 +1,62 @@
+"""Numerical error you can see: convergence studies over every resolution axis and the
+exact-prism comparison (issue 4; the paper's App. B states its numerical error only as "far
+below the measurement errors")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Sequence
+
+import numpy as np
+
+from .resolution import RESOLUTION_AXES, Resolution
+from .setups import Setup, paper_setup
+from .sweep import sweep
+
+__all__ = ["ConvergenceRow", "convergence_study"]
+
+
+@dataclass(frozen=True)
+class ConvergenceRow:
+    """Largest relative change of Gamma when one resolution axis changes.
+
+    ``axis`` is a resolution axis refined twofold, ``"coarsened"`` (every axis halved) or
+    ``"prism"`` (the bars' exact closed form instead of point masses).
+    """
+
+    axis: str
+    max_rel_change: float
+
+
+def convergence_study(
+    setup: Optional[Setup] = None,
+    d0: Sequence[float] = (0.3, 0.6),
+    *,
+    resolution: Optional[Resolution] = None,
+    configs: Optional[Sequence[str]] = None,
+    harmonics: Sequence[int] = (2, 4),
+    threads: Optional[int] = None,
+) -> list[ConvergenceRow]:
+    """Refine each resolution axis twofold, one at a time, and report how much Gamma moves.
+
+    Also reports the change when every axis is halved (the error estimate of
+    :func:`gravpy.sweep`) and, for the bars, the change from point masses to the exact prism.
+    """
+    s = setup if setup is not None else paper_setup()
+    res = resolution if resolution is not None else Resolution.default()
+
+    def gamma(r: Resolution) -> np.ndarray:
+        return np.asarray(
+            sweep(s, list(d0), configs=configs, harmonics=harmonics, resolution=r, threads=threads).gamma
+        )
+
+    base = gamma(res)
+    rows = []
+    variants = [(axis, res.refined(axis)) for axis in RESOLUTION_AXES]
+    variants.append(("coarsened", res.coarsened()))
+    if s.bars and res.bar_model == "points":
+        variants.append(("prism", res.replace(bar_model="prism")))
+    for name, r in variants:
+        change = float(np.max(np.abs(gamma(r) - base) / np.abs(base)))
+        rows.append(ConvergenceRow(name, change))
+    return rows
