@@ -13,6 +13,7 @@ __all__ = [
     "configuration_names",
     "default_resolution",
     "detector_properties",
+    "field",
     "gravitational_wave_power",
     "min_distances",
     "paper_resolution",
@@ -57,4 +58,12 @@ def angular_samples(
     threads: Optional[int] = None,
     mode: Optional[str] = None,
     mode_samples: Optional[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = None,
+) -> npt.NDArray[np.float64]: ...
+def field(
+    setup: dict[str, Any],
+    d0: float,
+    angles: list[float],
+    points: npt.NDArray[np.float64],
+    resolution: dict[str, Any],
+    threads: Optional[int] = None,
 ) -> npt.NDArray[np.float64]: ...

@@ -5,7 +5,7 @@ use crate::convert::{resolution_from_py, setup_from_py};
 use crate::errors::{no_panic, KernelError};
 use gravkernel::parallel::with_threads;
 use gravkernel::{Complex64, Configuration, Engine, Error, Mode, Response, SampledMode};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -163,6 +163,48 @@ pub fn angular_samples<'py>(
         })
     })?;
     PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))
+}
+
+/// Gravitational acceleration (m/s^2) at `points` (shape (N, 3), m) from every rotor at `d0`,
+/// rotor k turned to `angles[k]` (rad, counter-clockwise from +x): shape (N, 3).
+#[pyfunction]
+#[pyo3(signature = (setup, d0, angles, points, resolution, threads=None))]
+pub fn field<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyAny>,
+    d0: f64,
+    angles: Vec<f64>,
+    points: numpy::PyReadonlyArray2<'py, f64>,
+    resolution: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let setup = setup_from_py(setup)?;
+    let resolution = resolution_from_py(resolution)?;
+    let shape = points.shape();
+    if shape.len() != 2 || shape[1] != 3 {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "points must have shape (N, 3), got {shape:?}"
+        )));
+    }
+    let p = points.as_array();
+    let pts: Vec<[f64; 3]> = (0..shape[0])
+        .map(|i| [p[[i, 0]], p[[i, 1]], p[[i, 2]]])
+        .collect();
+    if pts.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "points must be finite (m)",
+        ));
+    }
+    let engine = Engine::new(setup, resolution).map_err(KernelError)?;
+    let values = py.detach(|| {
+        no_panic(|| {
+            with_threads(threads, || engine.field(d0, &angles, &pts))
+                .and_then(|r| r)
+                .map_err(|e| KernelError(e).into())
+        })
+    })?;
+    let rows: Vec<Vec<f64>> = values.iter().map(|v| v.to_vec()).collect();
+    PyArray2::from_vec2(py, &rows).map_err(|e| conversion_error_shape(&e))
 }
 
 /// The detector mode from its name or samples; the flag is true for the first bending mode.

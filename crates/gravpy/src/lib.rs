@@ -139,5 +139,6 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
+    m.add_function(wrap_pyfunction!(compute::field, m)?)?;
     Ok(())
 }

@@ -1,0 +1,54 @@
+"""The gravitational field of the transmitters at arbitrary points (paper Fig. 1)."""
+
+from __future__ import annotations
+
+from typing import Optional, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _gravpy
+from .resolution import Resolution
+from .setups import Setup, paper_setup
+
+__all__ = ["field"]
+
+
+def field(
+    points: npt.ArrayLike,
+    setup: Optional[Setup] = None,
+    d0: float = 0.3,
+    angles_deg: Optional[Sequence[float]] = None,
+    *,
+    resolution: Optional[Resolution] = None,
+    threads: Optional[int] = None,
+) -> npt.NDArray[np.float64]:
+    """Gravitational acceleration of all transmitters at ``points``.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 3)
+        Field points in the detector frame (DESIGN.md §1), m.
+    setup : Setup, optional
+        The paper's setup when omitted.
+    d0 : float
+        Distance of the rotation centres from the detector axis, m.
+    angles_deg : sequence of float, optional
+        Each rotor's angle, counter-clockwise from +x (90 deg: pointing at the detector);
+        90 deg for every rotor when omitted. Phase offsets are not added.
+    resolution : Resolution, optional
+        How the bodies are discretised (``bar_model="prism"`` for the exact bar field).
+    threads : int, optional
+        Worker threads.
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        Acceleration, m/s^2; multiply by the detector's density for the force density.
+    """
+    s = setup if setup is not None else paper_setup()
+    res = resolution if resolution is not None else Resolution.default()
+    pts = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=np.float64)))
+    angles = [90.0] * s.rotor_count if angles_deg is None else [float(a) for a in angles_deg]
+    return _gravpy.field(s.to_dict(), float(d0), [float(np.radians(a)) for a in angles], pts,
+                         res.to_dict(), threads)
