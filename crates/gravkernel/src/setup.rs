@@ -2,7 +2,7 @@
 
 use crate::beam::FreeFreeBeam;
 use crate::bodies::{Bar, Body, BodyRule, PointCloud};
-use crate::error::{check_positive, Error, Result};
+use crate::error::{check_finite, check_positive, Error, Result};
 
 /// G from CODATA 2018, m^3 kg^-1 s^-2 (DESIGN.md §2.1).
 pub const G_CODATA_2018: f64 = 6.67430e-11;
@@ -66,6 +66,16 @@ impl Setup {
             self.gravitational_constant,
             "m^3 kg^-1 s^-2",
         )?;
+        // A non-finite misalignment would turn every centre into NaN and slip past the overlap
+        // and clearance checks (NaN comparisons are false).
+        check_finite("misalignment_deg", self.misalignment, "deg")?;
+        if self.misalignment.abs() >= std::f64::consts::FRAC_PI_4 {
+            return Err(Error::OutOfRange {
+                field: "misalignment_deg".into(),
+                value: self.misalignment.to_degrees(),
+                allowed: "between -45 and 45 deg".into(),
+            });
+        }
         if self.rotor_count() == 0 {
             return Err(Error::OutOfRange {
                 field: "bars".into(),

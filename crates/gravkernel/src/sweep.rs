@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A setup with its quadrature built once, ready to evaluate at any distance.
 #[derive(Debug, Clone)]
@@ -88,6 +89,16 @@ impl Engine {
     /// `samples[k][j]`. A cuboid is symmetric under a half turn, so when
     /// `half_turn_symmetry` is on and N is even only the first half turn is computed.
     pub fn angular_samples(&self, d0: f64) -> Result<Vec<Vec<f64>>> {
+        self.angular_samples_cancellable(d0, &AtomicBool::new(false))
+    }
+
+    /// As [`Engine::angular_samples`], stopping with [`Error::Interrupted`] soon after
+    /// `cancel` is set (each (rotor, angle) task checks it before it starts).
+    pub fn angular_samples_cancellable(
+        &self,
+        d0: f64,
+        cancel: &AtomicBool,
+    ) -> Result<Vec<Vec<f64>>> {
         self.setup.check_distance(d0)?;
         let n = self.resolution.angles;
         // Angles computed per rotor: half a turn when it maps onto itself under a half turn
@@ -112,6 +123,9 @@ impl Engine {
         let values: Vec<f64> = tasks
             .par_iter()
             .map_init(PointCloud::default, |placed, &(k, j)| {
+                if cancel.load(Ordering::Relaxed) {
+                    return 0.0;
+                }
                 let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
                 let centre = self.setup.centre(k, d0);
                 if model == BarModel::Points || k >= self.setup.bars.len() {
@@ -122,6 +136,9 @@ impl Engine {
                 }
             })
             .collect();
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
         if let Some(j) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::NonFinite(format!(
                 "the modal force of {} at d0 = {d0} m is {} (geometry outside the range \
@@ -219,7 +236,16 @@ impl Engine {
 
     /// Coefficients `[k][n]` of each bar's modal force over its own angle at `d0`.
     pub fn bar_coefficients(&self, d0: f64) -> Result<Vec<Vec<Complex64>>> {
-        self.angular_samples(d0)?
+        self.bar_coefficients_cancellable(d0, &AtomicBool::new(false))
+    }
+
+    /// As [`Engine::bar_coefficients`], stopping soon after `cancel` is set.
+    pub fn bar_coefficients_cancellable(
+        &self,
+        d0: f64,
+        cancel: &AtomicBool,
+    ) -> Result<Vec<Vec<Complex64>>> {
+        self.angular_samples_cancellable(d0, cancel)?
             .iter()
             .map(|s| harmonics::coefficients(s))
             .collect()

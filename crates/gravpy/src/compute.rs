@@ -2,10 +2,12 @@
 //! a pool of the requested size, and checks for Ctrl-C between distances.
 
 use crate::convert::{resolution_from_py, setup_from_py};
-use crate::errors::{no_panic, KernelError};
+use crate::errors::{interruptible, KernelError};
 use gravkernel::parallel::with_threads;
 use gravkernel::{Complex64, Configuration, Engine, Error, Mode, Response, SampledMode};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -62,15 +64,10 @@ pub fn sweep<'py>(
     // distances to report progress and notice Ctrl-C.
     let mut per_distance = Vec::with_capacity(distances.len());
     for (i, &d) in distances.iter().enumerate() {
-        let coefficients = py.detach(|| {
-            no_panic(|| {
-                with_threads(threads, || engine.bar_coefficients(d))
-                    .and_then(|r| r)
-                    .map_err(|e| KernelError(e).into())
-            })
+        let coefficients = interruptible(py, |cancel| {
+            with_threads(threads, || engine.bar_coefficients_cancellable(d, cancel)).and_then(|r| r)
         })?;
         per_distance.push(coefficients);
-        py.check_signals()?;
         if let Some(callback) = &progress {
             callback.call1((i + 1, distances.len()))?;
         }
@@ -155,12 +152,8 @@ pub fn angular_samples<'py>(
     let resolution = resolution_from_py(resolution)?;
     let (mode, _) = mode_from_py(&setup, mode, mode_samples)?;
     let engine = Engine::with_mode(setup, resolution, &mode).map_err(KernelError)?;
-    let samples = py.detach(|| {
-        no_panic(|| {
-            with_threads(threads, || engine.angular_samples(d0))
-                .and_then(|r| r)
-                .map_err(|e| KernelError(e).into())
-        })
+    let samples = interruptible(py, |cancel| {
+        with_threads(threads, || engine.angular_samples_cancellable(d0, cancel)).and_then(|r| r)
     })?;
     PyArray2::from_vec2(py, &samples).map_err(|e| conversion_error_shape(&e))
 }
@@ -196,12 +189,8 @@ pub fn field<'py>(
         ));
     }
     let engine = Engine::new(setup, resolution).map_err(KernelError)?;
-    let values = py.detach(|| {
-        no_panic(|| {
-            with_threads(threads, || engine.field(d0, &angles, &pts))
-                .and_then(|r| r)
-                .map_err(|e| KernelError(e).into())
-        })
+    let values = interruptible(py, |_| {
+        with_threads(threads, || engine.field(d0, &angles, &pts)).and_then(|r| r)
     })?;
     let rows: Vec<Vec<f64>> = values.iter().map(|v| v.to_vec()).collect();
     PyArray2::from_vec2(py, &rows).map_err(|e| conversion_error_shape(&e))

@@ -2,6 +2,7 @@
 
 mod compute;
 mod convert;
+mod dynamics;
 mod errors;
 
 use convert::{resolution_from_py, setup_from_py, to_py};
@@ -139,6 +140,10 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamics::phase_transfer, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamics::simulate_jitter, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamics::modal_response, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamics::energy_flow, m)?)?;
     m.add_function(wrap_pyfunction!(compute::field, m)?)?;
     Ok(())
 }

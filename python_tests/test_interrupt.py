@@ -1,0 +1,54 @@
+"""Ctrl-C stops a long computation promptly, from the API and from the CLI, without a
+traceback from the CLI (issue 8)."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+LONG_JOB = textwrap.dedent(
+    """
+    import sys, time, gravpy
+    r = gravpy.Resolution.default().replace(detector_length=gravpy.AxisRule(4000, 6), angles=512)
+    print("started", flush=True)
+    try:
+        gravpy.sweep(d0=[0.3, 0.4], resolution=r)
+        print("finished", flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(130)
+    """
+)
+
+
+def _interrupt(cmd: list[str], wait_for: str | None) -> tuple[int, str, str, float]:
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    if wait_for is not None:
+        assert p.stdout.readline().strip() == wait_for
+    time.sleep(1.0)
+    t = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    return p.returncode, out, err, time.perf_counter() - t
+
+
+def test_ctrl_c_stops_a_long_sweep_within_a_second_or_two() -> None:
+    # The job takes well over a minute; an interrupt must end it in a fraction of that.
+    rc, out, err, latency = _interrupt([sys.executable, "-c", LONG_JOB], "started")
+    assert rc == 130, (out, err)
+    assert "interrupted" in out
+    assert latency < 5.0
+
+
+def test_ctrl_c_in_the_cli_prints_one_line_and_no_traceback() -> None:
+    cmd = [sys.executable, "-m", "gravpy", "force", "--d0", "0.3", "--detector-cells", "4000",
+           "--angles", "512", "--no-progress"]
+    rc, out, err, latency = _interrupt(cmd, None)
+    assert rc == 130
+    assert "Traceback" not in err
+    assert err.strip() == "gravpy: interrupted"
+    assert latency < 5.0
