@@ -175,6 +175,7 @@ class _SweepTask:
     configs: Optional[tuple[str, ...]]
     harmonics: tuple[int, ...]
     threads: Optional[int]
+    options: dict[str, Any] = dataclasses.field(default_factory=dict)
 
 
 def _sweep_worker(task: _SweepTask) -> SweepResult:
@@ -186,6 +187,7 @@ def _sweep_worker(task: _SweepTask) -> SweepResult:
         harmonics=task.harmonics,
         resolution=Resolution.from_dict(task.resolution),
         threads=task.threads,
+        **task.options,
     )
 
 
@@ -216,11 +218,13 @@ def sweep(
     chunk_size: int = 4,
     threads: Optional[int] = None,
     progress: bool = False,
+    **options: Any,
 ) -> SweepResult:
     """:func:`gravpy.sweep` with the distances split into chunks run on ``executor``.
 
-    Parameters are those of :func:`gravpy.sweep`, plus ``executor`` (see
-    :func:`map_chunks`) and ``chunk_size`` (distances per chunk). With ``executor=None`` this
+    Parameters are those of :func:`gravpy.sweep` (further keyword ``options`` are passed on
+    to it), plus ``executor`` (see :func:`map_chunks`) and ``chunk_size`` (distances per
+    chunk). With ``executor=None`` this
     is exactly :func:`gravpy.sweep`. Every distance is computed independently, so the result
     is bit-identical to the local sweep. ``threads`` is per chunk (default: 1 on an executor,
     where the workers already use the cores; all cores locally).
@@ -231,7 +235,7 @@ def sweep(
     if executor is None:
         return _sweep(
             s, distances, configs=configs, harmonics=harmonics, resolution=r,
-            threads=threads, progress=progress,
+            threads=threads, progress=progress, **options,
         )
     _check_executor(executor)
     if distances.ndim != 1 or distances.size == 0:
@@ -247,6 +251,7 @@ def sweep(
             configs=tuple(configs) if configs is not None else None,
             harmonics=tuple(int(n) for n in harmonics),
             threads=threads if threads is not None else 1,
+            options=dict(options),
         )
         for rg in ranges
     ]

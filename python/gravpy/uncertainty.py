@@ -512,8 +512,14 @@ def model_uncertainty(
     dphi = np.angle(g / nominal)
     phase_su = np.degrees(dphi.std(axis=0, ddof=1))
     grid = g.shape[1:]
-    abs_shares, abs_r2 = _linear_shares(z, absolute.reshape(samples, -1))
-    phase_shares, phase_r2 = _linear_shares(z, dphi.reshape(samples, -1))
+    # Inputs without uncertainty have no share; leave them out of the regression.
+    active = su > 0
+    abs_shares = np.zeros((len(inp), absolute[0].size))
+    phase_shares = np.zeros_like(abs_shares)
+    abs_r2 = phase_r2 = np.ones(absolute[0].size)
+    if np.any(active):
+        abs_shares[active], abs_r2 = _linear_shares(z[:, active], absolute.reshape(samples, -1))
+        phase_shares[active], phase_r2 = _linear_shares(z[:, active], dphi.reshape(samples, -1))
     return UncertaintyResult(
         configs=tuple(names),
         harmonics=np.asarray([int(n) for n in harmonics], dtype=np.int64),

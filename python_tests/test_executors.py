@@ -1,0 +1,133 @@
+"""Scale-out: map_chunks and sweeps on executors give the local result, bit for bit, in order;
+Ctrl-C cancels; a LocalCluster runs the same QMC as the local run."""
+
+from __future__ import annotations
+
+import concurrent.futures
+import dataclasses
+import multiprocessing
+import threading
+from typing import Any, Iterator
+
+import numpy as np
+import pytest
+
+import gravpy
+from gravpy import executors
+from gravpy.uncertainty import model_uncertainty
+
+from _support import COARSE
+
+SWEEP_FIELDS = ("coefficient", "gamma", "velocity", "force_amplitude", "force_phase",
+                "static_force", "bar_coefficients", "d0")
+QMC = dict(samples=16, d0=[0.30, 0.36, 0.42], configs=["CCW-CW", "CCW-CCW"], chunk_size=4)
+
+
+def _same_sweep(a: gravpy.SweepResult, b: gravpy.SweepResult) -> None:
+    for name in SWEEP_FIELDS:
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.configs == b.configs and np.array_equal(a.harmonics, b.harmonics)
+
+
+@pytest.fixture(scope="module")
+def local_qmc() -> gravpy.UncertaintyResult:
+    return model_uncertainty(**QMC)  # type: ignore[arg-type]
+
+
+def test_map_chunks_keeps_order_on_every_executor() -> None:
+    chunks = [tuple(range(k, k + 3)) for k in range(0, 30, 3)]
+    expected = [sum(c) for c in chunks]
+    assert executors.map_chunks(sum, chunks) == expected
+    with concurrent.futures.ThreadPoolExecutor(3) as pool:
+        assert executors.map_chunks(sum, chunks, executor=pool, progress=True) == expected
+
+
+def test_chunked() -> None:
+    assert [list(r) for r in executors.chunked(5, 2)] == [[0, 1], [2, 3], [4]]
+    assert executors.chunked(0, 3) == []
+    with pytest.raises(ValueError, match="chunk_size"):
+        executors.chunked(5, 0)
+
+
+def test_rejects_what_is_not_an_executor() -> None:
+    with pytest.raises(ValueError, match="executor"):
+        executors.map_chunks(sum, [(1,)], executor="local")
+    with pytest.raises(ValueError, match="executor"):
+        model_uncertainty(samples=2, d0=[0.3], configs=["CCW-CW"], executor=4)
+
+
+def test_forking_process_pool_works() -> None:
+    """The extension builds fresh thread pools in a forked child (the parent's have no
+    threads there), so the Linux default start method is fine."""
+    gravpy.sweep(d0=[0.3], configs=["CCW-CW"], harmonics=[2])  # pools exist before the fork
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+        assert executors.map_chunks(sum, [(1, 2)], executor=pool) == [3]
+
+
+def test_keyboard_interrupt_cancels_pending_chunks() -> None:
+    ran: list[int] = []
+    gate = threading.Event()
+
+    def work(i: int) -> int:
+        if i == 0:
+            raise KeyboardInterrupt
+        ran.append(i)
+        gate.wait(5)
+        return i
+
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        with pytest.raises(KeyboardInterrupt):
+            executors.map_chunks(work, list(range(20)), executor=pool)
+        gate.set()
+    # The one worker may have picked up chunk 1 before the cancel; none after it ran.
+    assert ran in ([], [1]), ran
+
+
+def test_local_keyboard_interrupt_propagates() -> None:
+    def work(i: int) -> int:
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        executors.map_chunks(work, [1, 2], progress=True)
+
+
+def test_sweep_on_threads_is_the_local_sweep() -> None:
+    d0 = np.linspace(0.3, 0.6, 7)
+    local = gravpy.sweep(d0=d0, resolution=COARSE)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        split = executors.sweep(d0=d0, resolution=COARSE, executor=pool, chunk_size=2)
+        via_sweep = gravpy.sweep(d0=d0, resolution=COARSE, executor=pool, mode="bending2")
+    _same_sweep(local, split)
+    assert split.setup == local.setup and split.resolution == local.resolution
+    # gravpy.sweep(executor=...) goes the same way and passes its options on.
+    _same_sweep(gravpy.sweep(d0=d0, resolution=COARSE, mode="bending2"), via_sweep)
+    assert via_sweep.mode == "bending2"
+
+
+def test_qmc_on_a_spawned_process_pool_is_bit_identical(local_qmc: gravpy.UncertaintyResult) -> None:
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        remote = model_uncertainty(executor=pool, **QMC)  # type: ignore[arg-type]
+    assert np.array_equal(remote.gamma_samples, local_qmc.gamma_samples)
+    assert np.array_equal(remote.gamma_rel_su, local_qmc.gamma_rel_su)
+
+
+@pytest.fixture(scope="module")
+def dask_client() -> Iterator[Any]:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        yield client
+
+
+def test_qmc_and_sweep_on_a_dask_local_cluster_are_bit_identical(
+    dask_client: Any, local_qmc: gravpy.UncertaintyResult
+) -> None:
+    remote = model_uncertainty(executor=dask_client, progress=True, **QMC)  # type: ignore[arg-type]
+    for f in dataclasses.fields(remote):
+        a, b = getattr(remote, f.name), getattr(local_qmc, f.name)
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b), f.name
+    d0 = np.linspace(0.3, 0.6, 5)
+    _same_sweep(gravpy.sweep(d0=d0, resolution=COARSE),
+                executors.sweep(d0=d0, resolution=COARSE, executor=dask_client, chunk_size=2))

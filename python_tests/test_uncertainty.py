@@ -1,0 +1,154 @@
+"""Sobol QMC of Gamma (paper Sec. MU, Table 1 model-parameter rows)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import gravpy
+from gravpy import Resolution
+from gravpy.uncertainty import (
+    MEASURED_D0,
+    UncertainInput,
+    model_uncertainty,
+    paper_inputs,
+    perturbed_setup,
+    qmc_resolution,
+    two_bar_configurations,
+)
+
+SMALL = dict(d0=[0.30, 0.42], configs=["CCW-CW", "CCW-CCW"])
+
+
+@pytest.fixture(scope="module")
+def paper_qmc() -> gravpy.UncertaintyResult:
+    """The paper's QMC with 256 Sobol points (the full run uses 2048): measured setups, the
+    four two-bar configurations, n = 2 and 4, d0 = 300..420 mm. About 4 s."""
+    return model_uncertainty(samples=256, seed=0)
+
+
+def test_inputs_are_those_of_sec_mu(paper: gravpy.Setup) -> None:
+    inputs = paper_inputs(paper)
+    names = [i.name for i in inputs]
+    assert len(inputs) == 22 and len(set(names)) == 22
+    su = {i.name: i.standard_uncertainty for i in inputs}
+    assert su["detector.length"] == su["bars[1].height"] == 0.01e-3
+    assert su["detector.mass"] == su["bars[0].mass"] == 100e-6
+    assert su["bars[0].x"] == su["bars[1].z"] == 0.20e-3
+    assert su["bars[0].eccentricity_x"] == su["bars[1].eccentricity_y"] == 1e-6
+    assert su["bars[1].phase_offset_deg"] == 0.10 and "bars[0].phase_offset_deg" not in su
+    assert su["misalignment_deg"] == 0.03
+    # Measured quantities stay fixed.
+    assert not any(n.startswith("detector.") and n.split(".")[1] in
+                   ("resonance_frequency", "bending_stiffness", "quality_factor") for n in names)
+
+
+def test_perturbed_setup_adds_to_the_named_fields(paper: gravpy.Setup) -> None:
+    d = perturbed_setup(paper.to_dict(), ["bars[1].x", "detector.width", "misalignment_deg"], [1e-4, 2e-5, 0.5])
+    s = gravpy.Setup.from_dict(d)
+    assert s.bars[1].x == pytest.approx(paper.bars[1].x + 1e-4, abs=1e-15)
+    assert s.detector.width == pytest.approx(paper.detector.width + 2e-5, abs=1e-15)
+    assert s.misalignment_deg == 0.5 and s.bars[0] == paper.bars[0]
+    assert paper.to_dict()["bars"][1]["x"] == paper.bars[1].x, "the input must not change"
+
+
+def test_reproduces_the_model_parameter_rows_of_table1(paper_qmc: gravpy.UncertaintyResult) -> None:
+    """Table 1: largest SU of |gamma| about 0.14 %, of its phase about 0.24 deg, over the
+    measured setups. Ours: 0.14 % (CCW-CCW n = 4 at 300 mm, driven by the bar angle
+    difference) and about 0.3 deg (the same point; the misalignment turns the transmitter
+    rigidly, so it shifts the phase both through the angle reference and through the
+    differential distance of the two bars)."""
+    r = paper_qmc
+    assert r.configs == ("CCW-CW", "CW-CCW", "CCW-CCW", "CW-CW")
+    assert r.harmonics.tolist() == [2, 4] and np.array_equal(r.d0, MEASURED_D0)
+    top = r.maximum("abs")
+    assert 0.0012 < top["value"] < 0.0016
+    assert (top["config"] in ("CCW-CCW", "CW-CW"), top["harmonic"]) == (True, 4)
+    assert top["dominant"] == "bars[1].phase_offset_deg"
+    phase = r.maximum("phase")
+    assert 0.22 < phase["value"] < 0.36
+    assert phase["harmonic"] == 4
+    ranking = dict(r.ranking("phase", by_group=True))
+    assert max(ranking, key=ranking.__getitem__) == "bar angle difference"
+    assert ranking["transmitter/detector angular misalignment"] > 0.15
+    abs_rank = r.ranking("abs", by_group=True)
+    assert [k for k, _ in abs_rank[:2]] == ["bar angle difference", "rotation centre x/z offset"]
+
+
+def test_statistics_are_consistent(paper_qmc: gravpy.UncertaintyResult) -> None:
+    r = paper_qmc
+    absolute = np.abs(r.gamma_samples)
+    assert np.allclose(r.gamma_abs, absolute.mean(axis=0))
+    assert np.allclose(r.gamma_rel_su, absolute.std(axis=0, ddof=1) / r.gamma_abs)
+    # Symmetric pairs of configurations (DESIGN.md §2.5) have the same uncertainties.
+    i, j = r.configs.index("CCW-CW"), r.configs.index("CW-CCW")
+    assert np.allclose(r.gamma_rel_su[i], r.gamma_rel_su[j], rtol=1e-6)
+    # The perturbations are tiny, so the response is linear where the uncertainty is large,
+    # and the first-order shares add up to the linear R^2 there (up to the small sample
+    # correlation of the Sobol deviates).
+    k = np.unravel_index(np.argmax(r.gamma_rel_su), r.gamma_rel_su.shape)
+    assert r.abs_linear_r2[k] > 0.99 and r.phase_linear_r2.min() > 0.99
+    assert np.sum(r.abs_shares[(slice(None),) + k]) == pytest.approx(r.abs_linear_r2[k], abs=2e-3)
+    assert np.all(r.abs_shares >= 0)
+    # The mean is close to the nominal model.
+    assert np.max(np.abs(r.mean / r.nominal - 1)) < 1e-4
+
+
+def test_records_have_the_cli_keys(paper_qmc: gravpy.UncertaintyResult) -> None:
+    rows = paper_qmc.records()
+    assert len(rows) == 4 * 2 * 13
+    assert {"config", "harmonic", "d0", "gamma_abs", "gamma_rel_su", "phase_su_deg"} <= set(rows[0])
+
+
+def test_deterministic_for_a_seed() -> None:
+    a = model_uncertainty(samples=8, seed=3, **SMALL)  # type: ignore[arg-type]
+    b = model_uncertainty(samples=8, seed=3, chunk_size=3, **SMALL)  # type: ignore[arg-type]
+    c = model_uncertainty(samples=8, seed=4, **SMALL)  # type: ignore[arg-type]
+    assert np.array_equal(a.gamma_samples, b.gamma_samples)
+    assert np.array_equal(a.deviates, b.deviates)
+    assert not np.array_equal(a.deviates, c.deviates)
+
+
+def test_qmc_resolution_gives_the_default_resolution_uncertainties() -> None:
+    """The QMC's coarse Gauss-Legendre resolution (15x cheaper) against the converged default
+    on the same 32 Sobol points: the standard uncertainties agree to far better than 10 %
+    (in practice ~0.1 %)."""
+    kw = dict(samples=32, seed=1, d0=[0.30, 0.42], configs=["CCW-CW", "CCW-CCW"])
+    coarse = model_uncertainty(resolution=qmc_resolution(), **kw)  # type: ignore[arg-type]
+    fine = model_uncertainty(resolution=Resolution.default(), **kw)  # type: ignore[arg-type]
+    assert np.max(np.abs(coarse.gamma_rel_su / fine.gamma_rel_su - 1)) < 0.01
+    assert np.max(np.abs(coarse.phase_su_deg / fine.phase_su_deg - 1)) < 0.01
+    assert np.max(np.abs(coarse.nominal / fine.nominal - 1)) < 1e-4
+
+
+def test_an_input_without_uncertainty_has_no_share(paper: gravpy.Setup) -> None:
+    inputs = [UncertainInput("bars[0].x", 0.2e-3, "x"), UncertainInput("bars[1].x", 0.0, "x2")]
+    r = model_uncertainty(samples=16, inputs=inputs, d0=[0.3], configs=["CCW-CW"], harmonics=[2])
+    assert np.all(r.abs_shares[1] == 0) and r.abs_shares[0, 0, 0, 0] > 0.99
+    assert r.group_shares()["x"].shape == (1, 1, 1)
+
+
+def test_default_configurations_are_the_two_bar_ones(paper: gravpy.Setup) -> None:
+    assert two_bar_configurations(paper) == ["CCW-CW", "CW-CCW", "CCW-CCW", "CW-CW"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(samples=100), "power of two"),
+        (dict(samples=1), "power of two"),
+        (dict(seed=-1), "seed"),
+        (dict(configs=["CCW-XX"]), "config"),
+        (dict(d0=[0.01]), "d0|hit|clear|distance"),
+        (dict(inputs=[UncertainInput("detector.resonance_frequency", 1e-5)]), "kept fixed"),
+        (dict(inputs=[UncertainInput("bars[5].x", 1e-5)]), "bar index"),
+        (dict(inputs=[UncertainInput("bars[0].colour", 1e-5)]), "bar field"),
+        (dict(inputs=[UncertainInput("bars[0].x", -1.0)]), "standard_uncertainty"),
+        (dict(inputs=[]), "inputs"),
+    ],
+)
+def test_bad_arguments_name_the_field(kwargs: dict[str, object], match: str) -> None:
+    args: dict[str, object] = dict(samples=2, d0=[0.3], configs=["CCW-CW"], harmonics=[2])
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        model_uncertainty(**args)  # type: ignore[arg-type]
