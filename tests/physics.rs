@@ -5,18 +5,21 @@
 //! physics were implemented wrongly:
 //!
 //! 1. quadrature exactness: a uniform field or a uniform gradient does no work on the mode;
-//! 2. symmetries of the paper's setup with two identical bars (App. A);
+//! 2. symmetries of the paper's setup with two identical bars (App. A), and the configuration
+//!    superposition against a time series built directly from the definitions (DESIGN.md §1, §2.4);
 //! 3. mirror symmetries x -> L - x and z -> -z of an asymmetric setup;
-//! 4. analytic limits: a point mass on the line model, and the far-field distance law;
+//! 4. analytic limits: a point mass on the line model and on the 3D model (independent
+//!    integrals), and the far-field distance law;
 //! 5. the paper's published numbers (DESIGN.md §3);
-//! 6. convergence of `Resolution::converged()` to 1e-4 in Gamma;
+//! 6. convergence of `Resolution::converged()` to 1e-4 in Gamma, and agreement with the exact
+//!    prism field;
 //! 7. the fast kernel against the reference double loop, and thread-count independence;
 //! 8. bad input is refused with errors that name the field, and never panics.
 //!
 //! Run with `cargo test --release --test physics -- --nocapture` to see the printed values.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use gravkernel::kernel::{self, PackedNodes};
+use gravkernel::kernel::{self, KernelPath, PackedNodes};
 use gravkernel::*;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -25,6 +28,19 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
 // ---------------------------------------------------------------------------------------------
+
+/// Proptest settings: `cases` cases, failures saved next to this file as
+/// `physics.proptest-regressions` (the default looks for a lib.rs/main.rs that an integration
+/// test under the workspace root does not have, and warns on every run).
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(
+            proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"),
+        )),
+        ..ProptestConfig::default()
+    }
+}
 
 /// |a - b| / max(|a|, |b|), the relative complex difference.
 fn rel(a: Complex64, b: Complex64) -> f64 {
@@ -74,7 +90,14 @@ fn coarse(angles: usize) -> Resolution {
         model: DetectorModel::Volume,
         angles,
         half_turn_symmetry: false,
+        // Point-mass bars (the paper's method), default rules for other bodies.
+        ..Resolution::paper()
     }
+}
+
+/// Bar 1 of the paper: the template for other bars' remaining fields (no eccentricity).
+fn paper_bar() -> Bar {
+    Setup::paper().bars[0].clone()
 }
 
 /// The paper's setup with bar 2 made identical to bar 1 and placed at x = L - x1, the ideal
@@ -104,14 +127,15 @@ fn shipped_detector_rules() -> [(&'static str, DetectorRule); 2] {
 const MODELS: [DetectorModel; 2] = [DetectorModel::Line, DetectorModel::Volume];
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(config(64))]
 
-    /// For a free-free mode, integral U dx = 0 and integral (x - L/2) U dx = 0 (momentum and
-    /// angular momentum of a free body are not excited by its elastic modes), and in the 3D model
-    /// integral y dA = 0 and integral U' dx = U(L) - U(0) = 0. So a uniform field, and a field
-    /// with a uniform gradient, must give zero modal force (DESIGN.md §2.3). The static pull of
-    /// the bars is ~1e3 times the dynamic signal at d0 = 0.3 m; a rule that breaks this leaks it
-    /// into Gamma. We require zero to 1e-12 of the total force M_d |g| on the beam.
+    /// For a free-free mode, integral U dx = 0 and integral (x - L/2) U dx = 0 (the elastic mode
+    /// is orthogonal to the rigid-body modes, translation and rotation, DESIGN.md §2.3), and in
+    /// the 3D model integral y dA = 0 and integral U' dx = U(L) - U(0) = 0. So a uniform field,
+    /// and a field with a uniform gradient, must give zero modal force (DESIGN.md §2.3,
+    /// "quadrature warning"). At d0 = 0.3 m the bars pull on the beam with ~1e-9 N in total,
+    /// about ten times the n = 2 modal force (~8e-11 N), so a rule that breaks this leaks the
+    /// static pull straight into Gamma. We require zero to 1e-12 of the total force M_d |g|.
     #[test]
     fn uniform_field_and_uniform_gradient_do_no_work(
         length in 0.2..3.0f64,
@@ -202,13 +226,19 @@ fn identical_bars_symmetries() {
                 let c1 = d1.time_coefficient(n, a[0][n], 0.0);
                 let c2 = d2.time_coefficient(n, a[1][n], 0.0);
                 worst_pair = worst_pair.max(rel(c1, c2));
-                assert!(rel(c1, c2) < 1e-9, "d0={d0} n={n} {d1:?}-{d2:?}: {c1} vs {c2}");
+                assert!(
+                    rel(c1, c2) < 1e-9,
+                    "d0={d0} n={n} {d1:?}-{d2:?}: {c1} vs {c2}"
+                );
             }
             for d in [Ccw, Cw] {
                 let c1 = d.time_coefficient(n, a[0][n], 0.0);
                 let c2 = d.time_coefficient(n, a[1][n], 0.0);
                 worst_pair = worst_pair.max(rel(c1, c2.conj()));
-                assert!(rel(c1, c2.conj()) < 1e-9, "d0={d0} n={n} {d:?}: {c1} vs {c2}");
+                assert!(
+                    rel(c1, c2.conj()) < 1e-9,
+                    "d0={d0} n={n} {d:?}: {c1} vs {c2}"
+                );
                 let sum = Configuration(vec![d, d]).combine(n, &[a[0][n], a[1][n]], &[0.0, 0.0]);
                 assert!(
                     sum.im.abs() < 1e-9 * sum.norm(),
@@ -243,7 +273,11 @@ fn identical_bars_symmetries() {
             // which are many orders smaller and only carry rounding.
             for n in (0..a[k].len()).step_by(2) {
                 let diff = (a[k][n] - a_half[k][n]).norm();
-                let scale = if n <= 8 { a[k][n].norm() } else { a[k][2].norm() };
+                let scale = if n <= 8 {
+                    a[k][n].norm()
+                } else {
+                    a[k][2].norm()
+                };
                 worst_paths = worst_paths.max(diff / scale);
                 assert!(
                     diff <= 1e-12 * scale,
@@ -258,6 +292,94 @@ fn identical_bars_symmetries() {
         "identical bars: worst c(1) vs c(2) {worst_pair:.1e}, odd/static {worst_odd:.1e}, \
          half-turn vs full-turn {worst_paths:.1e}"
     );
+}
+
+/// The superposition shortcut against the definitions. DESIGN.md §1: a CCW bar is at
+/// phi(t) = 90 deg + offset + Omega t, a CW bar at 90 deg + offset - Omega t, angles counted
+/// counter-clockwise seen from +z; §2.4: c_n = (1/N) sum_j F(t_j) e^{-i n Omega t_j}. Here F(t_j)
+/// is built directly, turning each bar's point cloud with a rotation written out in the test and
+/// summing the kernel, for every configuration, and its DFT is taken by hand. It must equal what
+/// the engine gets from per-bar coefficients over the bar's own angle and
+/// `Direction::time_coefficient` (§2.5). The setup is asymmetric with off-grid phase offsets, so
+/// a sign error in the rotation sense, the CW conjugation or the FFT convention shows up.
+#[test]
+fn configuration_coefficients_equal_the_direct_time_series() {
+    let setup = Asymmetric::EXAMPLE.setup();
+    let n_angles = 64;
+    let res = coarse(n_angles);
+    let d0 = Asymmetric::EXAMPLE.d0;
+    let a = Engine::new(setup.clone(), res)
+        .unwrap()
+        .bar_coefficients(d0)
+        .unwrap();
+    let nodes = DetectorNodes::new(&setup.detector, res.model, &res.detector).unwrap();
+    let packed = PackedNodes::new(&nodes);
+    let clouds: Vec<PointCloud> = setup.bars.iter().map(|b| b.point_cloud(&res.bar)).collect();
+    // Modal force of bar k at angle phi, with the rotation about +z written out.
+    let force = |k: usize, phi: f64| {
+        let (bar, cloud) = (&setup.bars[k], &clouds[k]);
+        let (sin, cos) = phi.sin_cos();
+        let placed = PointCloud {
+            x: (0..cloud.len())
+                .map(|i| bar.x + cos * cloud.x[i] - sin * cloud.y[i])
+                .collect(),
+            y: (0..cloud.len())
+                .map(|i| d0 + sin * cloud.x[i] + cos * cloud.y[i])
+                .collect(),
+            z: cloud.z.iter().map(|z| bar.z + z).collect(),
+            m: cloud.m.clone(),
+        };
+        setup.gravitational_constant * kernel::modal_sum(&packed, &placed)
+    };
+    let mut worst = 0.0f64;
+    for config in all_configurations(2) {
+        let series: Vec<f64> = (0..n_angles)
+            .map(|j| {
+                let omega_t = 2.0 * PI * j as f64 / n_angles as f64;
+                config
+                    .directions()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, d)| {
+                        let start = 0.5 * PI + setup.bars[k].phase_offset;
+                        match d {
+                            Direction::Ccw => force(k, start + omega_t),
+                            Direction::Cw => force(k, start - omega_t),
+                            Direction::Off => 0.0,
+                        }
+                    })
+                    .sum()
+            })
+            .collect();
+        let dft = |n: usize| -> Complex64 {
+            series
+                .iter()
+                .enumerate()
+                .map(|(j, f)| {
+                    let t = 2.0 * PI * (n * j) as f64 / n_angles as f64;
+                    Complex64::from_polar(*f, -t)
+                })
+                .sum::<Complex64>()
+                / n_angles as f64
+        };
+        let scale = dft(2).norm();
+        for n in 1..=6 {
+            let direct = dft(n);
+            let engine = total(&setup, &a, &config, n);
+            let floor = if n.is_multiple_of(2) {
+                direct.norm()
+            } else {
+                scale
+            };
+            let r = (direct - engine).norm() / floor;
+            worst = worst.max(r);
+            assert!(
+                r < 1e-9,
+                "{config} n={n}: direct {direct} vs engine {engine}"
+            );
+        }
+    }
+    eprintln!("direct time series vs superposition: worst {worst:.1e}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -282,7 +404,7 @@ struct Asymmetric {
 }
 
 impl Asymmetric {
-    /// The example of the brief: bars at x = 0.15 and 0.8, one raised, non-zero offsets.
+    /// A fixed example: bars of different sizes at x = 0.15 and 0.8, one raised, non-zero offsets.
     const EXAMPLE: Self = Self {
         x1: 0.15,
         x2: 0.8,
@@ -308,6 +430,7 @@ impl Asymmetric {
                 x: self.x1,
                 z: self.z1,
                 phase_offset: self.o1,
+                ..paper_bar()
             },
             Bar {
                 length: self.l2,
@@ -317,6 +440,7 @@ impl Asymmetric {
                 x: self.x2,
                 z: self.z2,
                 phase_offset: self.o2,
+                ..paper_bar()
             },
         ];
         setup
@@ -378,23 +502,47 @@ fn check_mirrors(geometry: &Asymmetric) -> (f64, f64, f64) {
         .unwrap();
     let (mut worst_x, mut worst_z, mut control) = (0.0f64, 0.0f64, f64::INFINITY);
     for config in all_configurations(2) {
-        let scale = total(&setup, &a, &config, 2).norm();
+        // Sum of the turning bars' |coefficients|: the scale of the rounding, even when the two
+        // bars' contributions cancel in the total.
+        let per_bar = |n: usize| -> f64 {
+            config
+                .directions()
+                .iter()
+                .zip(&a)
+                .filter(|(d, _)| **d != Direction::Off)
+                .map(|(_, ak)| ak[n].norm())
+                .sum()
+        };
         for n in 1..=8 {
             let c = total(&setup, &a, &config, n);
             let cx = total(&mx, &ax, &mirror_config(&config), n);
             let cz = total(&mz, &az, &config, n);
-            // n = 2 and 4 carry the signal and are compared with themselves; the others (odd n,
-            // zero by the half-turn symmetry, and n = 6, 8, which are tiny and n = 8 is the
-            // Nyquist bin of 16 angles) are compared with the n = 2 signal.
-            let floor = if n == 2 || n == 4 { c.norm() } else { scale };
+            // n = 2 and 4 carry the signal and are compared with their own per-bar scale; the
+            // others (odd n, zero by the half-turn symmetry, and n = 6, 8, which are tiny, n = 8
+            // being the Nyquist bin of 16 angles) with the n = 2 one.
+            let floor = if n == 2 || n == 4 {
+                per_bar(n)
+            } else {
+                per_bar(2)
+            };
             let dx = (c - cx).norm() / floor;
             let dz = (c - cz).norm() / floor;
             worst_x = worst_x.max(dx);
             worst_z = worst_z.max(dz);
-            assert!(dx < 1e-9, "{geometry:?} {config} n={n}: x mirror {c} vs {cx}");
-            assert!(dz < 1e-12, "{geometry:?} {config} n={n}: z mirror {c} vs {cz}");
-            // Control: forgetting to mirror the directions (and offsets) gives a different
-            // answer, so the agreement above is not trivial.
+            assert!(
+                dx < 1e-9,
+                "{geometry:?} {config} n={n}: x mirror {c} vs {cx}"
+            );
+            // The z mirror maps every point onto its exact negative, so only the summation
+            // order differs; 1e-10 leaves room for the rounding of small harmonics at large d0
+            // (seen up to ~1e-12), while a real z asymmetry (z offsets of cm) changes Gamma at
+            // the 1e-3 level.
+            assert!(
+                dz < 1e-10,
+                "{geometry:?} {config} n={n}: z mirror {c} vs {cz}"
+            );
+            // Control: swapping the bars but forgetting to mirror their directions gives a
+            // different answer, so the agreement above is not trivial.
             if n == 2 && config.0.iter().all(|d| *d != Direction::Off) {
                 let wrong = Configuration(config.0.iter().rev().copied().collect());
                 let cw = total(&mx, &ax, &wrong, n);
@@ -408,12 +556,14 @@ fn check_mirrors(geometry: &Asymmetric) -> (f64, f64, f64) {
 #[test]
 fn mirror_symmetry_of_an_asymmetric_setup() {
     let (x, z, control) = check_mirrors(&Asymmetric::EXAMPLE);
-    eprintln!("mirror: x -> L-x worst {x:.1e}, z -> -z worst {z:.1e}, unmirrored control {control:.2}");
+    eprintln!(
+        "mirror: x -> L-x worst {x:.1e}, z -> -z worst {z:.1e}, unmirrored control {control:.2}"
+    );
     assert!(control > 1e-2, "control {control}");
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(config(12))]
 
     #[test]
     fn mirror_symmetry_holds_for_random_asymmetric_setups(
@@ -449,15 +599,23 @@ fn mode_shape(x: f64, l: f64) -> f64 {
     0.5 * (bx.cosh() + bx.cos() - s * (bx.sinh() + bx.sin()))
 }
 
+/// dU/dx of [`mode_shape`], differentiated by hand.
+fn mode_slope(x: f64, l: f64) -> f64 {
+    let s = (BETA1.cosh() - BETA1.cos()) / (BETA1.sinh() - BETA1.sin());
+    let b = BETA1 / l;
+    let bx = b * x;
+    0.5 * b * (bx.sinh() - bx.sin() - s * (bx.cosh() + bx.cos()))
+}
+
 /// Romberg integration of `f` over [a, b] (trapezoid rule with Richardson extrapolation), an
-/// independent reference quadrature. Returns the value and the last change, as an error bound.
-fn romberg(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    const LEVELS: usize = 20;
+/// independent reference quadrature, with at most 2^(levels-1) + 1 evaluations. Returns the value
+/// and the last change, an error bound (infinite when it did not converge).
+fn romberg_levels(f: impl Fn(f64) -> f64, a: f64, b: f64, levels: usize) -> (f64, f64) {
     const COLUMNS: usize = 8;
     let mut prev = vec![0.5 * (b - a) * (f(a) + f(b))];
     let mut h = b - a;
     let mut trapezoid = prev[0];
-    for i in 1..LEVELS {
+    for i in 1..levels {
         h *= 0.5;
         let points = 1usize << (i - 1);
         let sum: f64 = (0..points).map(|k| f(a + (2 * k + 1) as f64 * h)).sum();
@@ -482,17 +640,22 @@ fn romberg(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     (best, f64::INFINITY)
 }
 
-/// A small cube of mass `mass` centred at `x` (side 1 mm): its quadrupole moment vanishes by
-/// cubic symmetry, so its field is that of a point mass up to (s/d)^4 ~ 1e-12 at d = 0.2 m.
+fn romberg(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    romberg_levels(f, a, b, 20)
+}
+
+/// A small cube of mass `mass` centred at `x` (side 0.1 mm): its quadrupole moment vanishes by
+/// cubic symmetry, so its field is that of a point mass up to (s/d)^4 ~ 1e-12 at d = 0.1 m.
 fn point_like_bar(mass: f64, x: f64) -> Bar {
     Bar {
-        length: 1e-3,
-        width: 1e-3,
-        height: 1e-3,
+        length: 1e-4,
+        width: 1e-4,
+        height: 1e-4,
         mass,
         x,
         z: 0.0,
         phase_offset: 0.0,
+        ..paper_bar()
     }
 }
 
@@ -505,7 +668,11 @@ fn point_like_bar(mass: f64, x: f64) -> Bar {
 fn point_mass_on_the_line_model_matches_the_integral() {
     let mut setup = Setup::paper();
     let beam = setup.detector.clone();
-    let (big_g, mu, l) = (setup.gravitational_constant, beam.linear_density(), beam.length);
+    let (big_g, mu, l) = (
+        setup.gravitational_constant,
+        beam.linear_density(),
+        beam.length,
+    );
     let point_rule = BarRule {
         length: AxisRule::new(1, 2),
         width: AxisRule::new(1, 2),
@@ -541,12 +708,18 @@ fn point_mass_on_the_line_model_matches_the_integral() {
                 0.0,
                 l,
             );
-            assert!(err <= 1e-12 * reference.abs(), "Romberg did not converge: {err:e}");
+            assert!(
+                err <= 1e-12 * reference.abs(),
+                "Romberg did not converge: {err:e}"
+            );
             let expected = big_g * mass * mu * reference;
             for s in &samples[0] {
                 let r = (s - expected).abs() / expected.abs();
                 worst = worst.max(r);
-                assert!(r < 1e-9, "x_p={x_p} d0={d0}: engine {s:e} vs integral {expected:e}");
+                assert!(
+                    r < 1e-10,
+                    "x_p={x_p} d0={d0}: engine {s:e} vs integral {expected:e}"
+                );
             }
             let thin_f = Engine::new(thin.clone(), volume)
                 .unwrap()
@@ -554,12 +727,106 @@ fn point_mass_on_the_line_model_matches_the_integral() {
                 .unwrap()[0][0];
             let r = (thin_f - expected).abs() / expected.abs();
             worst_thin = worst_thin.max(r);
-            assert!(r < 1e-6, "x_p={x_p} d0={d0}: thin 3D {thin_f:e} vs {expected:e}");
+            assert!(
+                r < 1e-6,
+                "x_p={x_p} d0={d0}: thin 3D {thin_f:e} vs {expected:e}"
+            );
         }
     }
     eprintln!(
         "point mass: line model vs Romberg worst {worst:.1e}; thin 3D vs line worst {worst_thin:.1e}"
     );
+}
+
+/// The 3D model (paper App. B, DESIGN.md §2.3): with Euler-Bernoulli kinematics u_y = U(x),
+/// u_x = -y U'(x), the generalised force of a body force rho g is
+/// F = integral over the beam's volume of rho (g_y U - g_x y U') dV. We check the engine against
+/// that triple integral done independently (nested Romberg) for a point mass close to the beam,
+/// off its axis in z, at several x. This pins the sign and size of the -g_x y U' term, the
+/// density, and the cross-section's placement (y in [-w/2, w/2], z in [-h/2, h/2]).
+#[test]
+fn point_mass_on_the_volume_model_matches_the_triple_integral() {
+    let mut setup = Setup::paper();
+    let beam = setup.detector.clone();
+    let (big_g, rho, l) = (setup.gravitational_constant, beam.density(), beam.length);
+    let (hw, hh) = (0.5 * beam.width, 0.5 * beam.height);
+    let res = Resolution {
+        bar: BarRule {
+            length: AxisRule::new(1, 2),
+            width: AxisRule::new(1, 2),
+            height: AxisRule::new(1, 2),
+        },
+        // Finer than `converged()` across the section: with 3 points the cross-section rule
+        // errs by ~(w/2d0)^6 ~ 1e-8 at d0 = 0.1 m, which would blur the comparison.
+        detector: DetectorRule {
+            length: AxisRule::new(16, 8),
+            width: AxisRule::new(1, 6),
+            height: AxisRule::new(1, 6),
+        },
+        angles: 4,
+        half_turn_symmetry: false,
+        ..Resolution::converged()
+    };
+    let mass = 0.8;
+    let mut worst = 0.0f64;
+    let mut worst_line = 0.0f64;
+    for (x_p, d0, z_p) in [
+        (0.1, 0.1, 0.0),
+        (0.37, 0.15, 0.03),
+        (0.9, 0.3, -0.02),
+        (1.2, 0.1, 0.01),
+    ] {
+        let mut bar = point_like_bar(mass, x_p);
+        bar.z = z_p;
+        setup.bars = vec![bar];
+        let engine = Engine::new(setup.clone(), res).unwrap();
+        let f = engine.angular_samples(d0).unwrap()[0][0];
+        // Integral over the cross-section at fixed x (nested Romberg).
+        let section = |h: &dyn Fn(f64, f64) -> f64| {
+            romberg_levels(|y| romberg_levels(|z| h(y, z), -hh, hh, 12).0, -hw, hw, 12).0
+        };
+        // Field per unit G M at (x, y, z): it points from the element towards the mass.
+        let field = |x: f64, y: f64, z: f64| {
+            let (dx, dy, dz) = (x_p - x, d0 - y, z_p - z);
+            let r3 = (dx * dx + dy * dy + dz * dz).powf(1.5);
+            [dx / r3, dy / r3]
+        };
+        let (bending, e1) = romberg(
+            |x| mode_shape(x, l) * section(&|y, z| field(x, y, z)[1]),
+            0.0,
+            l,
+        );
+        let (rotation, e2) = romberg(
+            |x| mode_slope(x, l) * section(&|y, z| y * field(x, y, z)[0]),
+            0.0,
+            l,
+        );
+        assert!(e1 <= 1e-12 * bending.abs() && e2 <= 1e-12 * rotation.abs());
+        let expected = big_g * mass * rho * (bending - rotation);
+        let r = (f - expected).abs() / expected.abs();
+        worst = worst.max(r);
+        eprintln!(
+            "3D point mass at ({x_p}, {d0}, {z_p}): engine {f:.10e} N, integral {expected:.10e} N, \
+             -g_x y U' term {:.2e} of the total",
+            -rotation / (bending - rotation)
+        );
+        assert!(r < 1e-10, "({x_p}, {d0}, {z_p}): {f:e} vs {expected:e}");
+        // The rotation term is what distinguishes the 3D model; make sure it is visible at
+        // this tolerance, so a wrong sign of it would fail.
+        assert!(rotation.abs() > 1e-6 * bending.abs());
+        let line = Engine::new(
+            setup.clone(),
+            Resolution {
+                model: DetectorModel::Line,
+                ..res
+            },
+        )
+        .unwrap()
+        .angular_samples(d0)
+        .unwrap()[0][0];
+        worst_line = worst_line.max((line - f).abs() / f.abs());
+    }
+    eprintln!("3D point mass: worst engine vs triple integral {worst:.1e}; 3D vs 1D up to {worst_line:.1e}");
 }
 
 /// Far-field distance law of the n = 2 harmonic of one bar.
@@ -614,7 +881,10 @@ fn far_field_exponent_tends_to_six() {
             "not converging to 6: {exponents:?}"
         );
     }
-    assert!((exponents.last().unwrap() - 6.0).abs() < 0.01, "{exponents:?}");
+    assert!(
+        (exponents.last().unwrap() - 6.0).abs() < 0.01,
+        "{exponents:?}"
+    );
     assert!((near - 6.0).abs() > 1.0, "near-field exponent {near}");
 }
 
@@ -652,7 +922,10 @@ fn paper_numbers() {
     // The phase of one bar and the 8 % reduction are the same fact (App. A): with equal bars,
     // |c1 + conj(c1)| / |2 c1| = |cos(phase)|.
     let cos = phase.to_radians().cos().abs();
-    assert!((cos - ratio_ccw).abs() < 0.01, "cos {cos} vs ratio {ratio_ccw}");
+    assert!(
+        (cos - ratio_ccw).abs() < 0.01,
+        "cos {cos} vs ratio {ratio_ccw}"
+    );
 
     // App. C, Eq. 5: GW power of one bar at Omega = omega0 / 2 is about 4.2e-43 W.
     let omega0 = setup.detector.angular_frequency();
@@ -684,17 +957,27 @@ fn paper_numbers() {
 // 6. Convergence of Resolution::converged()
 // ---------------------------------------------------------------------------------------------
 
-/// Doubles one resolution axis.
+/// Doubles one resolution axis (or, for the last entry, swaps the bar quadrature for the exact
+/// field of the cuboid).
 type Refinement = (&'static str, fn(&mut Resolution));
 
-const REFINEMENTS: [Refinement; 7] = [
-    ("bar length cells", |r| r.bar.length.cells *= 2),
-    ("bar width points", |r| r.bar.width.order *= 2),
-    ("bar height points", |r| r.bar.height.order *= 2),
-    ("detector length cells", |r| r.detector.length.cells *= 2),
-    ("detector width points", |r| r.detector.width.order *= 2),
-    ("detector height points", |r| r.detector.height.order *= 2),
-    ("angles", |r| r.angles *= 2),
+const REFINEMENTS: [Refinement; 8] = [
+    ("doubling bar length cells", |r| r.bar.length.cells *= 2),
+    ("doubling bar width points", |r| r.bar.width.order *= 2),
+    ("doubling bar height points", |r| r.bar.height.order *= 2),
+    ("doubling detector length cells", |r| {
+        r.detector.length.cells *= 2
+    }),
+    ("doubling detector width points", |r| {
+        r.detector.width.order *= 2
+    }),
+    ("doubling detector height points", |r| {
+        r.detector.height.order *= 2
+    }),
+    ("doubling angles", |r| r.angles *= 2),
+    // Not a doubling but an independent reference for the whole bar quadrature: the closed-form
+    // field of the homogeneous cuboid (Nagy et al. 2000, DESIGN.md §2.2).
+    ("bars as exact prisms", |r| r.bar_model = BarModel::Prism),
 ];
 
 /// `Resolution::converged()` is documented as converged to 1e-4 in Gamma from d0 = 0.29 m. Doubling
@@ -702,8 +985,9 @@ const REFINEMENTS: [Refinement; 7] = [
 /// two-bar configurations, n = 2 and 4. d0 = 0.29 m is the paper's closest distance (App. B),
 /// where the bar tips pass 3.6 cm from the beam and the field varies fastest.
 ///
-/// Cost: 3 distances x (1 + 7 x 2) x 30e6 = 1.35e9 interactions, about 1-2 s in release. In the
-/// debug profile the kernel is ~20x slower; see the report for timings.
+/// Cost: 3 distances x (1 + 7 x 2) x 30e6 = 1.35e9 interactions plus the prism row: about 1 s
+/// in release and 30-90 s in the debug profile on 2 cores (the heaviest test of this file; it is
+/// kept at full strength because debug still fits in the ~3 min budget).
 #[test]
 fn converged_resolution_is_converged() {
     let setup = Setup::paper();
@@ -733,7 +1017,7 @@ fn converged_resolution_is_converged() {
             }
         }
         eprintln!(
-            "convergence, doubling {name:<23}: worst |d|Gamma||/|Gamma| {worst_abs:.2e}, \
+            "convergence, {name:<32}: worst |d|Gamma||/|Gamma| {worst_abs:.2e}, \
              |dGamma|/|Gamma| {worst_complex:.2e}"
         );
         if worst_abs >= 1e-4 || worst_complex >= 1e-4 {
@@ -753,7 +1037,11 @@ fn absolute_scale(nodes: &DetectorNodes, cloud: &PointCloud) -> f64 {
     let mut s = 0.0;
     for n in 0..nodes.len() {
         for e in 0..cloud.len() {
-            let d = [cloud.x[e] - nodes.x[n], cloud.y[e] - nodes.y[n], cloud.z[e] - nodes.z[n]];
+            let d = [
+                cloud.x[e] - nodes.x[n],
+                cloud.y[e] - nodes.y[n],
+                cloud.z[e] - nodes.z[n],
+            ];
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             let p = nodes.px[n].abs() + nodes.py[n].abs() + nodes.pz[n].abs();
             s += cloud.m[e] * p / r2;
@@ -776,12 +1064,14 @@ fn cloud_strategy() -> impl Strategy<Value = PointCloud> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(config(48))]
 
-    /// The chunked, padded production kernel computes the same sum as the plain double loop, to
-    /// 1e-12 of the sum of |terms| (and of the result itself when it does not cancel). Node sets:
-    /// 3D converged (864 nodes), 1D paper (144) and 21 nodes (not a multiple of the 8 lanes, so
-    /// the zero-weight padding is exercised).
+    /// The chunked, padded production kernel (and each SIMD path the CPU supports) computes the
+    /// same sum as the plain double loop, to 1e-12 of the sum of |terms|. That is the right
+    /// scale for two summation orders: the modal sum cancels by design (integral U = 0), so for
+    /// a random cloud the result itself can be far smaller than its terms. Node sets: 3D
+    /// converged (864 nodes), 1D paper (144) and 21 nodes (not a multiple of the 8 lanes, so the
+    /// zero-weight padding is exercised).
     #[test]
     fn fast_kernel_matches_reference(cloud in cloud_strategy()) {
         let beam = Setup::paper().detector;
@@ -796,21 +1086,71 @@ proptest! {
             (DetectorModel::Volume, odd),
         ] {
             let nodes = DetectorNodes::new(&beam, model, &rule).unwrap();
-            let fast = kernel::modal_sum(&PackedNodes::new(&nodes), &cloud);
+            let packed = PackedNodes::new(&nodes);
             let reference = kernel::modal_sum_reference(&nodes, &cloud);
             let scale = absolute_scale(&nodes, &cloud);
-            prop_assert!(
-                (fast - reference).abs() <= 1e-12 * scale,
-                "{model:?} {} nodes: {fast:e} vs {reference:e} (scale {scale:e})",
-                nodes.len()
-            );
-            prop_assert!(
-                (fast - reference).abs() <= 1e-12 * reference.abs().max(1e-6 * scale),
-                "{model:?}: {fast:e} vs {reference:e}"
-            );
+            // The production entry point, and every code path this CPU supports.
+            let mut results = vec![("modal_sum", kernel::modal_sum(&packed, &cloud))];
+            for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+                if path.is_supported() {
+                    results.push((path.name(), kernel::modal_sum_with(path, &packed, &cloud)));
+                }
+            }
+            for (name, fast) in results {
+                prop_assert!(
+                    (fast - reference).abs() <= 1e-12 * scale,
+                    "{name} {model:?} {} nodes: {fast:e} vs {reference:e} (scale {scale:e})",
+                    nodes.len()
+                );
+            }
             // And both equal the projection of the field computed point by point.
             let projected = nodes.project(|x, y, z| kernel::field_over_g([x, y, z], &cloud));
             prop_assert!((projected - reference).abs() <= 1e-12 * scale);
+        }
+    }
+
+    /// The workload that matters: the paper's bar 1 (396 cells) at any angle and distance, on
+    /// the paper's 3D (576 nodes) and 1D (144 nodes) detector. Here the fast paths equal the
+    /// reference to 1e-13 of the sum of |terms| (measured: below 2e-15) and to 1e-12 of the
+    /// modal force itself (measured: below 7e-13) wherever it is not close to a zero crossing.
+    #[test]
+    fn fast_kernel_matches_reference_for_the_paper_bar(phi in 0.0..(2.0 * PI), d0 in 0.27..0.8f64) {
+        let setup = Setup::paper();
+        let res = Resolution::paper();
+        let (bar, cloud) = (&setup.bars[0], setup.bars[0].point_cloud(&res.bar));
+        let (sin, cos) = phi.sin_cos();
+        let placed = PointCloud {
+            x: (0..cloud.len()).map(|i| bar.x + cos * cloud.x[i] - sin * cloud.y[i]).collect(),
+            y: (0..cloud.len()).map(|i| d0 + sin * cloud.x[i] + cos * cloud.y[i]).collect(),
+            z: cloud.z.clone(),
+            m: cloud.m.clone(),
+        };
+        for model in MODELS {
+            let nodes = DetectorNodes::new(&setup.detector, model, &res.detector).unwrap();
+            let packed = PackedNodes::new(&nodes);
+            let reference = kernel::modal_sum_reference(&nodes, &placed);
+            let mut results = vec![("modal_sum", kernel::modal_sum(&packed, &placed))];
+            for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+                if path.is_supported() {
+                    results.push((path.name(), kernel::modal_sum_with(path, &packed, &placed)));
+                }
+            }
+            let scale = absolute_scale(&nodes, &placed);
+            for (name, fast) in results {
+                let diff = (fast - reference).abs();
+                prop_assert!(
+                    diff <= 1e-13 * scale,
+                    "{name} {model:?} phi={phi} d0={d0}: {fast:e} vs {reference:e}"
+                );
+                // F(phi) changes sign during a turn, so "relative to the result" only makes
+                // sense away from its zero crossings.
+                if reference.abs() > 1e-3 * scale {
+                    prop_assert!(
+                        diff <= 1e-12 * reference.abs(),
+                        "{name} {model:?} phi={phi} d0={d0}: {fast:e} vs {reference:e}"
+                    );
+                }
+            }
         }
     }
 }
@@ -828,10 +1168,7 @@ fn results_do_not_depend_on_the_thread_count() {
             .collect()
     };
     let run = |threads: Option<usize>| {
-        parallel::with_threads(threads, || {
-            bits(engine.bar_coefficients(0.31).unwrap())
-        })
-        .unwrap()
+        parallel::with_threads(threads, || bits(engine.bar_coefficients(0.31).unwrap())).unwrap()
     };
     let one = run(Some(1));
     assert_eq!(one, run(Some(2)));
@@ -852,10 +1189,18 @@ const POSITIVE_FIELDS: [Mutator; 16] = [
     ("detector.width", |s, v| s.detector.width = v),
     ("detector.height", |s, v| s.detector.height = v),
     ("detector.mass", |s, v| s.detector.mass = v),
-    ("detector.bending_stiffness", |s, v| s.detector.bending_stiffness = v),
-    ("detector.quality_factor", |s, v| s.detector.quality_factor = v),
-    ("detector.resonance_frequency", |s, v| s.detector.resonance_frequency = Some(v)),
-    ("gravitational_constant", |s, v| s.gravitational_constant = v),
+    ("detector.bending_stiffness", |s, v| {
+        s.detector.bending_stiffness = v
+    }),
+    ("detector.quality_factor", |s, v| {
+        s.detector.quality_factor = v
+    }),
+    ("detector.resonance_frequency", |s, v| {
+        s.detector.resonance_frequency = Some(v)
+    }),
+    ("gravitational_constant", |s, v| {
+        s.gravitational_constant = v
+    }),
     ("bars[0].length", |s, v| s.bars[0].length = v),
     ("bars[0].width", |s, v| s.bars[0].width = v),
     ("bars[0].height", |s, v| s.bars[0].height = v),
@@ -867,13 +1212,30 @@ const POSITIVE_FIELDS: [Mutator; 16] = [
 ];
 
 /// Fields that must be finite.
-const FINITE_FIELDS: [Mutator; 6] = [
+const FINITE_FIELDS: [Mutator; 11] = [
     ("bars[0].x", |s, v| s.bars[0].x = v),
     ("bars[0].z", |s, v| s.bars[0].z = v),
-    ("bars[0].phase_offset_deg", |s, v| s.bars[0].phase_offset = v),
+    ("bars[0].phase_offset_deg", |s, v| {
+        s.bars[0].phase_offset = v
+    }),
+    ("bars[0].eccentricity_x", |s, v| {
+        s.bars[0].eccentricity[0] = v
+    }),
+    ("bars[0].eccentricity_y", |s, v| {
+        s.bars[0].eccentricity[1] = v
+    }),
     ("bars[1].x", |s, v| s.bars[1].x = v),
     ("bars[1].z", |s, v| s.bars[1].z = v),
-    ("bars[1].phase_offset_deg", |s, v| s.bars[1].phase_offset = v),
+    ("bars[1].phase_offset_deg", |s, v| {
+        s.bars[1].phase_offset = v
+    }),
+    ("bars[1].eccentricity_x", |s, v| {
+        s.bars[1].eccentricity[0] = v
+    }),
+    ("bars[1].eccentricity_y", |s, v| {
+        s.bars[1].eccentricity[1] = v
+    }),
+    ("misalignment_deg", |s, v| s.misalignment = v),
 ];
 
 fn assert_out_of_range<T: std::fmt::Debug>(result: Result<T>, name: &str) {
@@ -885,7 +1247,8 @@ fn assert_out_of_range<T: std::fmt::Debug>(result: Result<T>, name: &str) {
             assert_eq!(field, name, "{e}");
             assert!(e.to_string().contains(name), "{e}");
         }
-        other => panic!("{name}: expected OutOfRange, got {other:?}"),
+        Err(other) => panic!("{name}: expected OutOfRange, got {other:?}"),
+        Ok(_) => panic!("{name}: expected OutOfRange, got Ok"),
     }
 }
 
@@ -910,7 +1273,12 @@ fn invalid_fields_are_named() {
         assert_out_of_range(engine.bar_coefficients(d0), "d0");
     }
     assert_out_of_range(
-        Response::new(&Setup::paper().detector, G_CODATA_2018, 0, Complex64::new(1.0, 0.0)),
+        Response::new(
+            &Setup::paper().detector,
+            G_CODATA_2018,
+            0,
+            Complex64::new(1.0, 0.0),
+        ),
         "harmonic",
     );
     assert_out_of_range(parallel::with_threads(Some(0), || ()), "threads");
@@ -929,7 +1297,10 @@ fn collisions_name_the_bar_and_the_minimum_distance() {
         panic!("expected a collision, got {err:?}");
     };
     assert_eq!(body, "bars[0]");
-    assert!((min_d0 - expected_min).abs() < 1e-12, "{min_d0} vs {expected_min}");
+    assert!(
+        (min_d0 - expected_min).abs() < 1e-12,
+        "{min_d0} vs {expected_min}"
+    );
     let message = err.to_string();
     assert!(message.contains("bars[0]"), "{message}");
     assert!(message.contains(&format!("{min_d0:.6}")), "{message}");
@@ -942,7 +1313,10 @@ fn collisions_name_the_bar_and_the_minimum_distance() {
     raised.bars[0].z = 0.02;
     let engine = Engine::new(raised, coarse(8)).unwrap();
     let err = engine.bar_coefficients(0.2).unwrap_err();
-    assert!(matches!(&err, Error::Collision { body, .. } if body == "bars[1]"), "{err:?}");
+    assert!(
+        matches!(&err, Error::Collision { body, .. } if body == "bars[1]"),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("bars[1]"));
 
     // Two bars whose swept discs overlap.
@@ -956,7 +1330,10 @@ fn collisions_name_the_bar_and_the_minimum_distance() {
 fn unknown_configurations_are_refused() {
     for name in ["CCW-XX", "CCW", "off-off", "CCW-CW-CW", "", "ccw_cw"] {
         let err = Configuration::parse(name, 2).unwrap_err();
-        assert!(matches!(err, Error::UnknownConfiguration { .. }), "{name}: {err:?}");
+        assert!(
+            matches!(err, Error::UnknownConfiguration { .. }),
+            "{name}: {err:?}"
+        );
         assert!(err.to_string().contains(name), "{err}");
     }
     // Case-insensitive names are accepted.
@@ -972,12 +1349,20 @@ fn bad_resolutions_are_refused() {
         ("resolution.bar.length.cells", |r| r.bar.length.cells = 0),
         ("resolution.bar.width.order", |r| r.bar.width.order = 0),
         ("resolution.bar.height.cells", |r| r.bar.height.cells = 0),
-        ("resolution.detector.length.cells", |r| r.detector.length.cells = 0),
-        ("resolution.detector.width.order", |r| r.detector.width.order = 0),
-        ("resolution.detector.height.cells", |r| r.detector.height.cells = 0),
+        ("resolution.detector.length.cells", |r| {
+            r.detector.length.cells = 0
+        }),
+        ("resolution.detector.width.order", |r| {
+            r.detector.width.order = 0
+        }),
+        ("resolution.detector.height.cells", |r| {
+            r.detector.height.cells = 0
+        }),
         ("resolution.angles", |r| r.angles = 0),
         ("resolution.angles", |r| r.angles = 1),
-        ("resolution.detector.length.cells", |r| r.detector.length.cells = usize::MAX),
+        ("resolution.detector.length.cells", |r| {
+            r.detector.length.cells = usize::MAX
+        }),
     ];
     for (name, set) in zero {
         let mut r = base;
@@ -986,9 +1371,13 @@ fn bad_resolutions_are_refused() {
     }
     let huge: [ResMutator; 3] = [
         // 6.4e6 points per bar.
-        ("resolution.bar", |r| r.bar.length = AxisRule::new(100_000, 64)),
+        ("resolution.bar", |r| {
+            r.bar.length = AxisRule::new(100_000, 64)
+        }),
         // 5.8e7 detector nodes.
-        ("resolution.detector", |r| r.detector.length = AxisRule::new(100_000, 64)),
+        ("resolution.detector", |r| {
+            r.detector.length = AxisRule::new(100_000, 64)
+        }),
         // 1e6 points x 1e6 nodes x 64 angles = 6.4e13 interactions per distance.
         ("resolution", |r| {
             r.model = DetectorModel::Line;
@@ -1035,8 +1424,13 @@ fn small_resolution() -> impl Strategy<Value = Resolution> {
         0usize..7,
         any::<bool>(),
         any::<bool>(),
+        prop_oneof![
+            Just(BarModel::Points),
+            Just(BarModel::Prism),
+            Just(BarModel::Rod)
+        ],
     )
-        .prop_map(|(r, angles, half, line)| Resolution {
+        .prop_map(|(r, angles, half, line, bar_model)| Resolution {
             bar: BarRule {
                 length: r[0],
                 width: r[1],
@@ -1054,11 +1448,13 @@ fn small_resolution() -> impl Strategy<Value = Resolution> {
             },
             angles,
             half_turn_symmetry: half,
+            bar_model,
+            ..Resolution::paper()
         })
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(config(256))]
 
     /// Random garbage in any field (NaN, infinities, zeros, subnormals, huge values) gives Ok or
     /// Err, never a panic; and when the one changed field is invalid, the error names it.
