@@ -23,11 +23,36 @@
 //! assert!(response.velocity.norm() > 1e-8 && response.velocity.norm() < 1e-6);
 //! # Ok::<(), gravkernel::Error>(())
 //! ```
+//!
+//! ## Data flow
+//!
+//! A [`Setup`] (from [`Setup::paper`], or a TOML file through [`SetupSpec`]) and a
+//! [`Resolution`] make an [`Engine`], which builds the detector's quadrature nodes and the
+//! rotors' point clouds once. [`Engine::sweep`] computes, for each distance d0 and each rotor,
+//! the modal force over one turn and its harmonics (a [`Sweep`] of per-rotor coefficients);
+//! every [`Configuration`] follows from them by superposition ([`Sweep::configuration_coefficient`]),
+//! and [`Sweep::response`] turns a coefficient into the detector's [`Response`]: Gamma, the
+//! velocity at resonance, the displacement and the dissipated power (paper Eq. 2).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`setup`], [`spec`] | the experiment and its setup file |
+//! | [`beam`], [`modes`], [`detector`] | the free-free beam, its mode shapes, quadrature nodes on it |
+//! | [`bodies`], [`prism`] | bars, discs and point clouds; closed-form cuboid and rod fields |
+//! | [`kernel`], [`quadrature`], [`resolution`] | the force kernel, Gauss-Legendre rules, the numerical resolution |
+//! | [`harmonics`], [`configuration`], [`sweep`] | Fourier coefficients, configurations, the engine |
+//! | [`response`], [`dynamics`] | the detector's response, jitter, higher modes, energy flow |
+//! | [`error`], [`parallel`] | the error type, thread pools |
+//!
+//! A complete program that embeds the engine is `examples/embed_table2.rs`
+//! (`cargo run --release -p gravkernel --example embed_table2`); the Python package `gravpy`
+//! wraps the same engine.
 
 pub mod beam;
 pub mod bodies;
 pub mod configuration;
 pub mod detector;
+pub mod dynamics;
 pub mod error;
 pub mod harmonics;
 pub mod kernel;

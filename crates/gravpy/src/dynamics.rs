@@ -3,7 +3,7 @@
 //! complex arrays as numpy `complex128`.
 
 use crate::convert::setup_from_py;
-use crate::errors::{no_panic, KernelError};
+use crate::errors::{interruptible, no_panic, KernelError};
 use gravkernel::dynamics::{
     energy_flow as kernel_energy_flow, phase_transfer as kernel_phase_transfer, JitterSimulator,
     JitterSpec, ModalModel, ModalResponse, ModalSpec, Oscillator, PhaseNoise, RunningStats,
@@ -14,9 +14,10 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::Ordering;
 
-/// Steps per chunk of a jitter simulation between checks for Ctrl-C (about 0.1 s of work).
-const CHUNK_STEPS: u64 = 2_000_000;
+/// Steps per chunk of a jitter simulation between checks for Ctrl-C (about 10 ms of work).
+const CHUNK_STEPS: u64 = 200_000;
 
 fn pair(z: Complex64) -> (f64, f64) {
     (z.re, z.im)
@@ -90,17 +91,17 @@ pub fn simulate_jitter<'py>(
         record_every,
     };
     let mut sim = JitterSimulator::new(spec).map_err(KernelError)?;
-    // The GIL is released for each chunk and taken back briefly to notice Ctrl-C.
-    while !sim.is_done() {
-        py.detach(|| {
-            no_panic(|| {
-                sim.advance(CHUNK_STEPS);
-                Ok(())
-            })
-        })?;
-        py.check_signals()?;
-    }
-    let run = sim.finish();
+    // Off the calling thread with the GIL released; Ctrl-C sets `cancel`, checked between
+    // chunks of about 10 ms.
+    let run = interruptible(py, move |cancel| {
+        while !sim.is_done() {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Interrupted);
+            }
+            sim.advance(CHUNK_STEPS);
+        }
+        Ok(sim.finish())
+    })?;
     let out = PyDict::new(py);
     out.set_item("steps", run.steps)?;
     out.set_item("amplitude", stats_dict(py, &run.stats.amplitude)?)?;
@@ -190,14 +191,19 @@ pub fn modal_response<'py>(
     if let Some(s) = spring_positions {
         spec.spring_positions = s;
     }
-    let model = ModalModel::new(beam, &spec).map_err(KernelError)?;
-    let modal = model.analyse(omega, &forces).map_err(KernelError)?;
-    let equal = model
-        .with_equal_damping()
-        .analyse(omega, &forces)
-        .map_err(KernelError)?;
-    let natural = model.natural_modes().map_err(KernelError)?;
-    let weights = model.extraction_weights().map_err(KernelError)?;
+    // Small dense linear algebra (microseconds): no need to release the GIL, but no panic
+    // may cross into Python either.
+    let (model, modal, equal, natural, weights) = no_panic(|| {
+        let model = ModalModel::new(beam, &spec).map_err(KernelError)?;
+        let modal = model.analyse(omega, &forces).map_err(KernelError)?;
+        let equal = model
+            .with_equal_damping()
+            .analyse(omega, &forces)
+            .map_err(KernelError)?;
+        let natural = model.natural_modes().map_err(KernelError)?;
+        let weights = model.extraction_weights().map_err(KernelError)?;
+        Ok((model, modal, equal, natural, weights))
+    })?;
     let out = PyDict::new(py);
     out.set_item("mode_names", MODE_NAMES.to_vec())?;
     out.set_item("spring_stiffness", model.spring_stiffness)?;
