@@ -21,6 +21,12 @@ cargo test --workspace --release
 step "cargo bench --no-run"
 cargo bench --workspace --no-run
 
+step "cargo doc (no warnings; the crate-level example runs as a doctest in cargo test)"
+RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
+
+step "examples/embed_table2: gravkernel in a plain Rust binary"
+cargo run --quiet --release -p gravkernel --example embed_table2 > /dev/null
+
 step "mypy and stubtest"
 python3 -m mypy
 python3 -m mypy.stubtest gravpy._gravpy
@@ -28,3 +34,9 @@ python3 -m mypy.stubtest gravpy._gravpy
 step "pytest"
 # The package lives in python/, not at the root, so this tests the installed copy.
 python3 -m pytest python_tests -q
+
+step "docs: generated files up to date, and the tutorial runs"
+python3 scripts/gen_docs.py --check
+tutorial_out="$(mktemp -d)"
+python3 docs/tutorial.py --out "$tutorial_out"
+rm -rf "$tutorial_out"

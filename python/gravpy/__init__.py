@@ -13,6 +13,7 @@ True
 """
 
 from ._gravpy import G_CODATA_2018, __version__
+from .fields import field
 from .fits import PowerLawFit, fit_power_law, interpolate_phase
 from .paper import (
     PAPER_TABLE2,
@@ -38,6 +39,20 @@ from .estimate import (
     synthetic_campaign,
     write_measurements_csv,
 )
+from .dynamics import (
+    EnergyFlow,
+    HigherModesResult,
+    JitterResult,
+    JitterTrace,
+    ModeResponse,
+    energy_flow,
+    higher_modes,
+    modal_response,
+    phase_cutoff,
+    phase_transfer,
+    simulate_jitter,
+)
+from . import plots  # the paper's figures; matplotlib is imported only when one is drawn
 
 __all__ = [
     "__version__",
@@ -55,6 +70,7 @@ __all__ = [
     "Resolution",
     "SweepResult",
     "sweep",
+    "field",
     "NumericalAccuracyWarning",
     "ConvergenceRow",
     "convergence_study",
@@ -89,4 +105,15 @@ __all__ = [
     "read_measurements_csv",
     "write_measurements_csv",
     "synthetic_campaign",
+    "phase_cutoff",
+    "phase_transfer",
+    "simulate_jitter",
+    "JitterResult",
+    "JitterTrace",
+    "higher_modes",
+    "modal_response",
+    "HigherModesResult",
+    "ModeResponse",
+    "energy_flow",
+    "EnergyFlow",
 ]

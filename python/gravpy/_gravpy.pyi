@@ -13,13 +13,17 @@ __all__ = [
     "configuration_names",
     "default_resolution",
     "detector_properties",
+    "energy_flow",
     "field",
     "gravitational_wave_power",
     "min_distances",
+    "modal_response",
     "paper_resolution",
     "paper_setup",
     "parse_setup",
+    "phase_transfer",
     "setup_to_toml",
+    "simulate_jitter",
     "sweep",
     "validate_resolution",
     "validate_setup",
@@ -67,3 +71,33 @@ def field(
     resolution: dict[str, Any],
     threads: Optional[int] = None,
 ) -> npt.NDArray[np.float64]: ...
+def phase_transfer(
+    omega: npt.NDArray[np.float64], angular_frequency: float, quality_factor: float
+) -> npt.NDArray[np.complex128]: ...
+def simulate_jitter(
+    angular_frequency: float,
+    quality_factor: float,
+    modal_mass: float,
+    force_amplitude: float,
+    rms: float,
+    noise: str,
+    noise_parameter: Optional[float],
+    step: float,
+    settle: float,
+    duration: float,
+    seed: int,
+    record_every: Optional[int] = None,
+) -> dict[str, Any]: ...
+def modal_response(
+    setup: dict[str, Any],
+    forces: npt.NDArray[np.complex128],
+    omega: float,
+    quality_factors: list[float],
+    frequencies: list[Optional[float]],
+    pendulum_frequency: float,
+    laser_positions: list[float],
+    spring_positions: Optional[list[float]] = None,
+) -> dict[str, Any]: ...
+def energy_flow(
+    setup: dict[str, Any], config: str, harmonic: int, coefficient: tuple[float, float]
+) -> dict[str, Any]: ...

@@ -94,7 +94,22 @@ def fit_power_law(
 def interpolate_phase(
     d0: npt.ArrayLike, phase: npt.ArrayLike, at: Union[float, npt.ArrayLike]
 ) -> FloatArray:
-    """Linear interpolation of a phase (rad) in d0, unwrapped first so it never jumps by 2 pi."""
+    """Linear interpolation of a phase (rad) in d0, unwrapped first so it never jumps by 2 pi.
+
+    Parameters
+    ----------
+    d0 : array_like
+        Distances of the samples, m (any order).
+    phase : array_like
+        Phases at ``d0``, rad.
+    at : float or array_like
+        Where to interpolate, m.
+
+    Returns
+    -------
+    ndarray
+        The interpolated phase, rad (unwrapped: it may lie outside -pi..pi).
+    """
     x = np.asarray(d0, dtype=float)
     phases = np.asarray(phase, dtype=float)
     if x.ndim != 1 or x.shape != phases.shape or x.size == 0:

@@ -41,6 +41,26 @@ def convergence_study(
 
     Also reports the change when every axis is halved (the error estimate of
     :func:`gravpy.sweep`) and, for the bars, the change from point masses to the exact prism.
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The paper's setup when omitted.
+    d0 : sequence of float
+        Distances, m.
+    resolution : Resolution, optional
+        The resolution under study (default: :meth:`Resolution.default`).
+    configs : sequence of str, optional
+        Configurations (default: all).
+    harmonics : sequence of int
+        Harmonics.
+    threads : int, optional
+        Worker threads.
+
+    Returns
+    -------
+    list of ConvergenceRow
+        One per change: the largest relative change of Gamma over the grid.
     """
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()

@@ -64,6 +64,30 @@ def table2(
     """Power-law fits of |Gamma| over d0 for every configuration and harmonic (Table 2).
 
     Each bar is computed once per distance; all configurations come from superposition.
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The paper's setup when omitted.
+    d0 : array_like, optional
+        Distances of the fit, m (default: :data:`TABLE2_DISTANCES`, 300..600 mm).
+    resolution : Resolution, optional
+        Numerical resolution (default: :meth:`Resolution.default`).
+    configs : sequence of str, optional
+        Configurations (default: all of the setup's).
+    harmonics : sequence of int
+        Harmonics n.
+    method : {"nonlinear", "loglog"}
+        The fit (:func:`gravpy.fit_power_law`; the paper's is ``"nonlinear"``).
+    threads : int, optional
+        Worker threads.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    list of Table2Row
+        One per (configuration, harmonic), configurations first.
     """
     distances = TABLE2_DISTANCES if d0 is None else np.asarray(d0, dtype=float)
     result = sweep(
@@ -101,7 +125,28 @@ def spectrum(
     resolution: Optional[Resolution] = None,
     threads: Optional[int] = None,
 ) -> list[SpectrumLine]:
-    """Amplitudes of harmonics 0..max_harmonic and their ratio to the static value (Fig. 2a)."""
+    """Amplitudes of harmonics 0..max_harmonic and their ratio to the static value (Fig. 2a).
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The paper's setup when omitted.
+    d0 : float
+        Distance, m.
+    config : str
+        Configuration.
+    max_harmonic : int
+        Highest harmonic n.
+    resolution : Resolution, optional
+        Numerical resolution.
+    threads : int, optional
+        Worker threads.
+
+    Returns
+    -------
+    list of SpectrumLine
+        n = 0 (the static modal force |F_0|, ratio 1) to ``max_harmonic``.
+    """
     result = sweep(
         setup,
         [d0],
@@ -123,7 +168,20 @@ def gravitational_wave_power(
 ) -> float:
     """GW luminosity 32/5 G/c^5 Omega^6 I_z^2 of one bar (paper App. C, Eq. 5), W.
 
-    ``omega`` defaults to half the detector's resonance, the paper's n = 2 excitation.
+    Parameters
+    ----------
+    setup : Setup, optional
+        The paper's setup when omitted.
+    bar : int
+        Index of the rotor (bars first, then bodies).
+    omega : float, optional
+        Rotation rate Omega, rad/s; default half the detector's resonance, the paper's n = 2
+        excitation.
+
+    Returns
+    -------
+    float
+        The luminosity, W (paper: about 4.2e-43 W).
     """
     s = setup if setup is not None else paper_setup()
     w = omega if omega is not None else 0.5 * s.angular_frequency

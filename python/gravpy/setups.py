@@ -323,12 +323,30 @@ def _check_numbers(prefix: str, part: object, skip: tuple[str, ...] = ()) -> Non
 
 
 def paper_setup() -> Setup:
-    """The paper's setup: Table S1 and Sec. 3 (x0 = 800 mm, Q = 44819, f0 = 42.650759 Hz)."""
+    """The paper's setup: Table S1 and Sec. 3 (x0 = 800 mm, Q = 44819, f0 = 42.650759 Hz).
+
+    Returns
+    -------
+    Setup
+    """
     return Setup.from_dict(_gravpy.paper_setup())
 
 
 def load_setup(path: Union[str, Path]) -> Setup:
-    """Read a TOML setup file. Errors name the line and the key."""
+    """Read a TOML setup file (format: ``docs/setup-file.md``; a template:
+    ``gravpy setup --dump``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    Setup
+        The validated setup. A bad file raises ``ValueError`` naming the file, the key and,
+        for syntax errors and unknown keys, the line.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")

@@ -149,6 +149,7 @@ def sweep(
     mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = "bending1",
     error_estimate: bool = False,
     tolerance: float = 1e-4,
+    executor: Any = None,
 ) -> SweepResult:
     """Compute the modal force harmonics and detector response over distances d0.
 
@@ -178,11 +179,22 @@ def sweep(
         ``tolerance`` relative to |Gamma|.
     tolerance : float
         Relative error above which ``error_estimate`` warns.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Run chunks of distances there (:func:`gravpy.executors.sweep`); the result is
+        bit-identical to the local one. Default: this process, parallel through rayon.
 
     Returns
     -------
     SweepResult
     """
+    if executor is not None:
+        from .executors import sweep as sweep_on
+
+        return sweep_on(
+            setup, d0, configs=configs, harmonics=harmonics, resolution=resolution,
+            executor=executor, threads=threads, progress=progress, mode=mode,
+            error_estimate=error_estimate, tolerance=tolerance,
+        )
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
     distances = _as_distances(d0)

@@ -2,12 +2,12 @@
 //! the exact alternatives to splitting a bar into point masses (DESIGN.md §2.2).
 //!
 //! Coordinates are the body's own: the cuboid spans `[lo, hi]` on each axis and the field point
-//! is `p`. With u = x' - x_p (and v, w likewise) the potential is V = G rho D[K] with
+//! is `p`. With u = x' - x_p (and v, w likewise) the potential is V = G rho D\[K\] with
 //! K = u v ln(w + R) + v w ln(u + R) + w u ln(v + R)
 //!     - u^2/2 atan(v w / (u R)) - v^2/2 atan(u w / (v R)) - w^2/2 atan(u v / (w R)),
 //! and the attraction g = grad_p V = -G rho D[grad_u K], where D sums a function over the
 //! eight corners with the sign (+) for an even number of upper limits... written out in
-//! [`corner_sum`]. The logarithms are evaluated in the form that does not cancel
+//! `corner_sum`. The logarithms are evaluated in the form that does not cancel
 //! (`ln(w + R) = ln((u^2 + v^2) / (R - w))` for w < 0), and the terms whose coefficient
 //! vanishes are dropped, as `fatiando/choclo` does at edges and faces. Far from the cuboid
 //! the eight corner terms cancel: the result is O(V / d^2) from terms of O(d), so about

@@ -1,0 +1,339 @@
+"""The setup-file schema as a table: every key, its unit and its meaning.
+
+The schema itself is defined and validated in gravkernel (``crates/gravkernel/src/spec.rs``)
+and mirrored one to one by the dataclasses of :mod:`gravpy.setups`. This module adds what
+neither carries in machine-readable form: units and one-line descriptions. Three things are
+generated from it, so none of them can drift from the code:
+
+- ``gravpy setup --dump``: a commented TOML template (:func:`setup_template`);
+- ``docs/setup-file.md``: the setup-file reference (``scripts/gen_docs.py``);
+- the tests, which check that the table names exactly the dataclasses' fields and that the
+  template parses back to the setup it was written from.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import textwrap
+from dataclasses import dataclass
+from typing import Any, Optional, Sequence
+
+from . import __version__, _gravpy
+from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, paper_setup
+
+__all__ = ["Field", "Table", "TABLES", "setup_template", "table_fields"]
+
+
+@dataclass(frozen=True)
+class Field:
+    """One key of a setup-file table.
+
+    Parameters
+    ----------
+    name : str
+        The TOML key (and the dataclass field of the same name).
+    unit : str
+        SI unit, ``"-"`` when dimensionless.
+    description : str
+        What it is, in one line.
+    required : bool
+        Whether the key must be present. Optional keys take the dataclass default, which
+        :func:`table_fields` reports.
+    """
+
+    name: str
+    unit: str
+    description: str
+    required: bool = False
+
+
+@dataclass(frozen=True)
+class Table:
+    """One table of the setup file.
+
+    Parameters
+    ----------
+    header : str
+        How it appears in a file: ``""`` (top level), ``"[detector]"``, ``"[[bars]]"``, ...
+    cls : type, optional
+        The dataclass it maps to (``None`` for the top level, which is :class:`Setup`).
+    summary : str
+        One paragraph on what the table describes.
+    fields : tuple of Field
+    """
+
+    header: str
+    cls: Optional[type]
+    summary: str
+    fields: tuple[Field, ...]
+
+
+TABLES: tuple[Table, ...] = (
+    Table(
+        "",
+        None,
+        "Keys before the first table.",
+        (
+            Field("gravitational_constant", "m^3 kg^-1 s^-2",
+                  "the gravitational constant G (default: CODATA 2018)"),
+            Field("misalignment_deg", "deg",
+                  "angle about z from the detector axis to the line through the rotation "
+                  "centres; the transmitter turns about (L/2, d0)"),
+        ),
+    ),
+    Table(
+        "[detector]",
+        Detector,
+        "The detector: a free-free Euler-Bernoulli beam along x (from x = 0 to its length), "
+        "bending along y (its width), z up. Give `bending_stiffness` or `youngs_modulus`, not "
+        "both.",
+        (
+            Field("length", "m", "size along x, the beam axis", True),
+            Field("width", "m", "size along y, the bending direction", True),
+            Field("height", "m", "size along z", True),
+            Field("mass", "kg", "mass of the beam", True),
+            Field("quality_factor", "-", "Q of the first bending mode", True),
+            Field("bending_stiffness", "Pa m^4", "E I_z of bending along y"),
+            Field("youngs_modulus", "Pa",
+                  "Young's modulus E, instead of bending_stiffness (I_z = height width^3 / 12)"),
+            Field("resonance_frequency", "Hz",
+                  "measured first bending resonance f0 (default: from the stiffness)"),
+        ),
+    ),
+    Table(
+        "[[bars]]",
+        Bar,
+        "One table per transmitter bar, bar 1 first: a homogeneous cuboid turning about the "
+        "vertical axis through its centre. Its angle counts counter-clockwise from +x; at "
+        "90 deg it points at the detector.",
+        (
+            Field("length", "m", "size along the bar's own axis", True),
+            Field("width", "m", "size across the bar, horizontal", True),
+            Field("height", "m", "size along z", True),
+            Field("mass", "kg", "mass of the bar", True),
+            Field("x", "m", "rotation centre along the detector axis (the detector spans 0..length)",
+                  True),
+            Field("z", "m", "height of the rotation centre above the detector's mid-plane"),
+            Field("phase_offset_deg", "deg",
+                  "offset added to the bar's angle (the paper's bar angle difference)"),
+            Field("eccentricity_x", "m",
+                  "centre-of-mass offset from the rotation axis along the bar (breaks the "
+                  "half-turn symmetry)"),
+            Field("eccentricity_y", "m", "centre-of-mass offset from the rotation axis across the bar"),
+        ),
+    ),
+    Table(
+        '[[bodies]] kind = "cylinder"',
+        Cylinder,
+        "A general rotor after the bars: a homogeneous disc or annulus turning about its own "
+        "vertical axis, with optional holes (a Newtonian calibrator's rotor).",
+        (
+            Field("kind", "-", 'the kind of body: "cylinder"', True),
+            Field("radius", "m", "outer radius", True),
+            Field("height", "m", "size along z", True),
+            Field("density", "kg m^-3", "density of the disc", True),
+            Field("x", "m", "rotation axis along the detector axis", True),
+            Field("y", "m", "offset of the rotation axis from d0 along y"),
+            Field("z", "m", "height of the disc's middle"),
+            Field("phase_offset_deg", "deg", "offset added to its angle"),
+            Field("inner_radius", "m", "inner radius of an annulus"),
+            Field("holes", "-", "holes through the disc: [[bodies.holes]] tables"),
+        ),
+    ),
+    Table(
+        "[[bodies.holes]]",
+        Hole,
+        "A hole through the preceding cylinder, parallel to its axis.",
+        (
+            Field("radius", "m", "hole radius", True),
+            Field("distance", "m", "distance of the hole's axis from the disc's axis", True),
+            Field("angle_deg", "deg",
+                  "angle of the hole in the disc's frame, counter-clockwise from its x axis"),
+            Field("fill_density", "kg m^-3", "density of what fills the hole (0: empty)"),
+        ),
+    ),
+    Table(
+        '[[bodies]] kind = "points"',
+        PointBody,
+        "A general rotor after the bars: point masses turning rigidly about a vertical axis.",
+        (
+            Field("kind", "-", 'the kind of body: "points"', True),
+            Field("x_points", "m", "x of each point in the body's frame, origin on its axis", True),
+            Field("y_points", "m", "y of each point in the body's frame", True),
+            Field("z_points", "m", "z of each point in the body's frame", True),
+            Field("masses", "kg", "mass of each point", True),
+            Field("x", "m", "rotation axis along the detector axis", True),
+            Field("y", "m", "offset of the rotation axis from d0 along y"),
+            Field("z", "m", "height offset of the body"),
+            Field("phase_offset_deg", "deg", "offset added to its angle"),
+        ),
+    ),
+)
+
+
+def table_fields(table: Table) -> list[tuple[Field, Any]]:
+    """Each field of ``table`` with its default (``dataclasses.MISSING`` when required).
+
+    Parameters
+    ----------
+    table : Table
+
+    Returns
+    -------
+    list of (Field, default)
+        The top level's defaults come from :class:`gravpy.Setup`.
+    """
+    cls = table.cls if table.cls is not None else Setup
+    defaults: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if f.default is not dataclasses.MISSING:
+            defaults[f.name] = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            defaults[f.name] = f.default_factory()
+    return [(f, defaults.get(f.name, dataclasses.MISSING)) for f in table.fields]
+
+
+def _table(header: str) -> Table:
+    return next(t for t in TABLES if t.header == header)
+
+
+def _wrap(text: str) -> list[str]:
+    """A paragraph as TOML comment lines."""
+    return ["# " + line for line in textwrap.wrap(text.replace("`", ""), 88)]
+
+
+def _value(v: Any) -> str:
+    """A TOML literal (floats always with a point or exponent, so they stay floats)."""
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    x = float(v)
+    if not math.isfinite(x):
+        raise ValueError(f"{v!r} cannot be written to a setup file: it must be finite")
+    return repr(x)
+
+
+def _comment(f: Field, default: Any) -> str:
+    unit = "" if f.unit == "-" else f"{f.unit}; "
+    if f.required:
+        need = "required"
+    elif default is dataclasses.MISSING or default is None or default == ():
+        need = "optional"
+    else:
+        need = f"optional, default {_value(default)}"
+    return f"# {unit}{f.description} ({need})"
+
+
+def _lines(
+    table: Table,
+    values: dict[str, Any],
+    skip: Sequence[str] = (),
+    examples: Optional[dict[str, Any]] = None,
+) -> list[str]:
+    """``key = value   # comment`` for every field; absent optional ones commented out (with
+    an equivalent value from ``examples`` where one is known)."""
+    rows: list[tuple[str, str]] = []
+    for f, default in table_fields(table):
+        if f.name in skip:
+            continue
+        value = values.get(f.name)
+        if value is None:
+            example = (examples or {}).get(f.name)
+            shown = "..." if example is None else f"{float(example):.6e}"
+            rows.append((f"# {f.name} = {shown}", _comment(f, default)))
+        else:
+            rows.append((f"{f.name} = {_value(value)}", _comment(f, default)))
+    width = max(len(a) for a, _ in rows)
+    return [f"{a:<{width}}  {b}" for a, b in rows]
+
+
+def setup_template(setup: Optional[Setup] = None, *, title: Optional[str] = None) -> str:
+    """A commented TOML setup file: every key with its unit and meaning.
+
+    The file parses back to ``setup`` (:func:`gravpy.load_setup`). Optional keys that the
+    setup leaves unset are listed commented out, and a commented example shows a general
+    rotor (``[[bodies]]``).
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The setup to write (default: the paper's, Table S1 and Sec. 3).
+    title : str, optional
+        First comment line (default: names the paper's setup, or "a gravpy setup").
+
+    Returns
+    -------
+    str
+        The TOML text.
+
+    Examples
+    --------
+    >>> import gravpy
+    >>> from gravpy.schema import setup_template
+    >>> text = setup_template()
+    >>> gravpy.Setup.from_toml(text) == gravpy.paper_setup()
+    True
+    """
+    s = setup if setup is not None else paper_setup()
+    if title is None:
+        title = ("The paper's setup: Brack et al., Table S1 and Sec. 3 (x0 = 800 mm, Q = 44819, "
+                 "f0 = 42.650759 Hz)" if s == paper_setup() else "A gravpy setup")
+    d = s.to_dict()
+    out = [
+        f"# {title}.",
+        f"# Written by `gravpy setup --dump` (gravpy {__version__}). TOML, SI units, angles in",
+        "# degrees; unknown keys are errors. Use it with `gravpy COMMAND --setup FILE` or",
+        "# gravpy.load_setup(FILE); every key is described in docs/setup-file.md.",
+        "# Axes: x along the detector beam (0..length), y from the detector towards the",
+        "# transmitters, z up. The distance d0 is not part of a setup: commands take it.",
+        "",
+    ]
+    out += _lines(_table(""), d)
+    out += ["", *_wrap(_table("[detector]").summary), "[detector]"]
+    det = dict(d["detector"])
+    # The stiffness the file does not use, as an equivalent commented-out alternative.
+    i_z = det["height"] * det["width"] ** 3 / 12.0
+    examples: dict[str, Any] = {}
+    if "bending_stiffness" in det and "youngs_modulus" not in det:
+        examples["youngs_modulus"] = det["bending_stiffness"] / i_z
+    elif "youngs_modulus" in det and "bending_stiffness" not in det:
+        examples["bending_stiffness"] = det["youngs_modulus"] * i_z
+    out += _lines(_table("[detector]"), det, examples=examples)
+    bar_table = _table("[[bars]]")
+    for i, bar in enumerate(d["bars"]):
+        out += [""]
+        if i == 0:
+            out += _wrap(bar_table.summary)
+        out += [f"# bar {i + 1}", "[[bars]]"]
+        full = {f.name: getattr(s.bars[i], f.name) for f in dataclasses.fields(Bar)}
+        out += _lines(bar_table, full)
+    for i, body in enumerate(s.bodies):
+        out += ["", f"# rotor {len(s.bars) + i + 1}", "[[bodies]]"]
+        if isinstance(body, Cylinder):
+            values = {k: v for k, v in body.to_dict().items() if k != "holes"}
+            out += _lines(_table('[[bodies]] kind = "cylinder"'), values, skip=("holes",))
+            for hole in body.holes:
+                out += ["[[bodies.holes]]"]
+                out += _lines(_table("[[bodies.holes]]"), dataclasses.asdict(hole))
+        else:
+            out += _lines(_table('[[bodies]] kind = "points"'), body.to_dict())
+    if not s.bodies:
+        out += [
+            "",
+            "# General rotors follow the bars as [[bodies]] tables (see docs/setup-file.md), e.g.",
+            "# [[bodies]]",
+            '# kind = "cylinder"      # or "points": x_points, y_points, z_points, masses',
+            "# radius = 0.1",
+            "# height = 0.02",
+            "# density = 19250.0",
+            "# x = 0.5",
+            "# [[bodies.holes]]",
+            "# radius = 0.02",
+            "# distance = 0.06",
+        ]
+    text = "\n".join(out) + "\n"
+    # The template must describe exactly the setup it was written from.
+    _gravpy.validate_setup(_gravpy.parse_setup(text))
+    return text

@@ -1,0 +1,240 @@
+"""Documentation that cannot drift (issue 7): the generated setup-file reference, the setup
+template, results kept as CSV/JSON, the README's promises and the public docstrings."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import inspect
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import gravpy
+from gravpy import _gravpy, plots, schema
+from gravpy.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_generated_docs_are_up_to_date() -> None:
+    p = subprocess.run([sys.executable, str(ROOT / "scripts" / "gen_docs.py"), "--check"],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+
+
+@pytest.mark.parametrize("table", schema.TABLES, ids=lambda t: t.header or "top")
+def test_field_table_names_exactly_the_dataclass_fields(table: schema.Table) -> None:
+    cls = table.cls if table.cls is not None else gravpy.Setup
+    names = [f.name for f in table.fields if f.name != "kind"]
+    fields = [f.name for f in dataclasses.fields(cls)]
+    if table.cls is None:  # the top level: the tables are documented on their own
+        fields = [f for f in fields if f not in ("detector", "bars", "bodies")]
+    assert sorted(names) == sorted(fields)
+    for f, default in schema.table_fields(table):
+        assert f.unit and f.description
+        # Required in the table exactly when the dataclass has no default.
+        assert f.required == (default is dataclasses.MISSING) or f.name == "kind"
+
+
+def test_rust_schema_accepts_every_documented_key() -> None:
+    """A setup using every key of every table validates (unknown keys would be errors)."""
+    d = gravpy.paper_setup().to_dict()
+    bar = {f.name: d["bars"][0].get(f.name, 0.0) for f in schema.TABLES[2].fields}
+    d["bars"] = [bar, {**bar, "x": 0.9}]
+    d["detector"] = {f.name: d["detector"].get(f.name) for f in schema.TABLES[1].fields
+                     if d["detector"].get(f.name) is not None}
+    cyl = {"kind": "cylinder", "radius": 0.05, "height": 0.02, "density": 1000.0, "x": 0.5,
+           "y": 0.2, "z": 0.0, "phase_offset_deg": 0.0, "inner_radius": 0.01,
+           "holes": [{"radius": 0.005, "distance": 0.03, "angle_deg": 10.0, "fill_density": 0.0}]}
+    pts = {"kind": "points", "x_points": [0.01], "y_points": [0.0], "z_points": [0.0],
+           "masses": [0.1], "x": 0.5, "y": 0.5, "z": 0.0, "phase_offset_deg": 0.0}
+    assert set(cyl) == {f.name for f in schema.TABLES[3].fields}
+    assert set(cyl["holes"][0]) == {f.name for f in schema.TABLES[4].fields}
+    assert set(pts) == {f.name for f in schema.TABLES[5].fields}
+    d["bodies"] = [cyl, pts]
+    _gravpy.validate_setup(d)
+    alt = dict(d["detector"])
+    alt.pop("bending_stiffness")
+    alt["youngs_modulus"] = 107.4e9
+    _gravpy.validate_setup({**d, "detector": alt})
+
+
+def test_setup_dump_round_trips(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["setup", "--dump"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("# The paper's setup")
+    assert "# m; size along x, the beam axis (required)" in text
+    assert "# youngs_modulus = 1.07" in text  # the alternative, commented out
+    assert gravpy.Setup.from_toml(text) == gravpy.paper_setup()
+    out = tmp_path / "mine.toml"
+    assert main(["setup", "--dump", "--out", str(out)]) == 0
+    assert out.read_text(encoding="utf-8") == text
+    assert gravpy.load_setup(out) == gravpy.paper_setup()
+    # A dumped file is a valid --setup for every command.
+    assert main(["setup", "--setup", str(out)]) == 0
+    assert "valid" in capsys.readouterr().out
+
+
+def test_setup_template_round_trips_general_setups() -> None:
+    paper = gravpy.paper_setup()
+    mine = paper.replace(
+        bars=(dataclasses.replace(paper.bars[0], z=0.001, phase_offset_deg=0.1, eccentricity_x=1e-6),),
+        misalignment_deg=0.03,
+        gravitational_constant=6.674e-11,
+        detector=dataclasses.replace(paper.detector, bending_stiffness=None, youngs_modulus=107.4e9,
+                                     resonance_frequency=None),
+        bodies=(gravpy.Cylinder(radius=0.08, height=0.02, density=19250.0, x=0.8, inner_radius=0.01,
+                                holes=(gravpy.Hole(0.01, 0.05, 30.0),)),),
+    )
+    text = schema.setup_template(mine)
+    assert gravpy.Setup.from_toml(text) == mine
+    assert "# bending_stiffness = " in text and "[[bodies.holes]]" in text
+
+
+def test_setup_command_json_and_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["setup", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["setup"] == gravpy.paper_setup().to_dict()
+    assert doc["properties"]["resonance_frequency_hz"] == pytest.approx(42.650759)
+    assert main(["setup", "--dump", "--out", "x.csv"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("gravpy: error: --out x.csv") and err.count("\n") == 1
+
+
+def read_csv(path: Path) -> tuple[list[str], list[dict[str, str]]]:
+    lines = path.read_text(encoding="utf-8").splitlines()
+    return ([ln for ln in lines if ln.startswith("#")],
+            list(csv.DictReader(ln for ln in lines if not ln.startswith("#"))))
+
+
+@pytest.mark.parametrize("argv, rows", [
+    (["force", "--d0", "0.3", "--d0", "0.35", "--harmonic", "2", "--config", "CW-CCW"], 2),
+    (["spectrum", "--max-harmonic", "4"], 5),
+    (["table2", "--d0-count", "4", "--method", "loglog"], 16),
+    (["budget"], None),
+])
+def test_every_command_keeps_its_results(argv: list[str], rows: int | None, tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    csv_path, json_path = tmp_path / "r.csv", tmp_path / "r.json"
+    assert main([*argv, "--out", str(csv_path)]) == 0
+    printed = capsys.readouterr().out
+    assert printed  # the human-readable output is still printed
+    assert main([*argv, "--out", str(json_path), "--json"]) == 0
+    stdout_doc = json.loads(capsys.readouterr().out)
+    doc = json.loads(json_path.read_text(encoding="utf-8"))
+    assert doc["meta"]["gravpy_version"] == gravpy.__version__
+    assert doc["meta"]["setup"] == gravpy.paper_setup().to_dict()
+    assert doc["meta"]["command"].startswith("gravpy " + argv[0])
+    assert {k: v for k, v in doc.items() if k != "meta"} == json.loads(
+        json.dumps({k: v for k, v in stdout_doc.items() if k != "meta"}))
+    comments, table = read_csv(csv_path)
+    assert comments[0] == f"# gravpy {gravpy.__version__}"
+    assert comments[1].startswith("# command: gravpy " + argv[0])
+    setup = json.loads(next(c for c in comments if c.startswith("# setup: "))[len("# setup: "):])
+    assert gravpy.Setup.from_dict(setup) == gravpy.paper_setup()
+    assert any(c.startswith("# resolution: ") for c in comments)
+    if rows is not None:
+        assert len(table) == rows
+    else:
+        assert table
+
+
+def test_results_csv_of_a_custom_setup_records_it(tmp_path: Path) -> None:
+    setup = gravpy.paper_setup().replace(gravitational_constant=6.7e-11)
+    path = tmp_path / "s.toml"
+    path.write_text(setup.to_toml(), encoding="utf-8")
+    out = tmp_path / "f.csv"
+    assert main(["force", "--setup", str(path), "--d0", "0.3", "--harmonic", "2",
+                 "--config", "CCW-CW", "--out", str(out)]) == 0
+    comments, table = read_csv(out)
+    recorded = json.loads(next(c for c in comments if c.startswith("# setup: "))[9:])
+    assert gravpy.Setup.from_dict(recorded) == setup
+    r = gravpy.sweep(setup, [0.3], configs=["CCW-CW"], harmonics=[2])
+    assert float(table[0]["gamma_abs"]) == abs(r.gamma[0, 0, 0])
+
+
+def test_out_is_checked_before_computing(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["table2", "--out", "/no/such/dir/x.csv"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["force", "--d0", "0.3", "--out", "x.png"]) == 2
+    assert "must end in .json or .csv" in capsys.readouterr().err
+
+
+def test_readme_keeps_its_promises() -> None:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "pip install . && gravpy table2" in text
+    assert "bash scripts/test.sh" in text
+    for name in plots.FIGURES:
+        assert f"gravpy plot {name}" in text
+    assert "gravpy setup --dump" in text and "docs/guide.md" in text
+    test_sh = (ROOT / "scripts" / "test.sh").read_text(encoding="utf-8")
+    for step in ("cargo doc --no-deps", "docs/tutorial.py", "gen_docs.py --check", "mypy.stubtest"):
+        assert step in test_sh
+
+
+def test_readme_python_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    import re
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    code = re.search(r"```python\n(.*?)```", text, re.S)
+    assert code is not None
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code.group(1), "README.md", "exec"), {})
+    velocity, power = map(float, capsys.readouterr().out.split())
+    assert velocity == pytest.approx(88e-9, rel=0.01) and power == pytest.approx(3.75e-18, rel=0.01)
+    assert (tmp_path / "distance.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_docs_figures_are_committed_images() -> None:
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import make_figures
+    finally:
+        sys.path.pop(0)
+    for name in make_figures.DOC_FIGURES:
+        data = (ROOT / "docs" / "figures" / f"{name}.png").read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 20_000
+    guide = (ROOT / "docs" / "guide.md").read_text(encoding="utf-8")
+    for name in ("spectrum", "distance", "phasors"):
+        assert f"figures/{name}.png" in guide
+
+
+PUBLIC_MODULES = ("setups", "fits", "paper", "numerics", "fields", "sweep", "plots", "schema")
+
+
+def test_public_functions_have_numpy_docstrings() -> None:
+    """Every public callable is documented; in these modules, in numpy style."""
+    import importlib
+
+    missing = [n for n in gravpy.__all__ if callable(getattr(gravpy, n))
+               and not inspect.getdoc(getattr(gravpy, n))]
+    assert not missing
+    bad = []
+    for mod_name in PUBLIC_MODULES:
+        mod = importlib.import_module(f"gravpy.{mod_name}")
+        for name in getattr(mod, "__all__", []):
+            obj = getattr(mod, name)
+            if not inspect.isfunction(obj):
+                continue
+            doc = inspect.getdoc(obj) or ""
+            params = [p for p in inspect.signature(obj).parameters if p not in ("self", "cls")]
+            if not doc or (params and "Parameters\n----------" not in doc):
+                bad.append(f"{mod_name}.{name}")
+            elif "Returns\n-------" not in doc and inspect.signature(obj).return_annotation not in (
+                    "None", None):
+                bad.append(f"{mod_name}.{name} (no Returns)")
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("module", ["gravpy.plots", "gravpy.schema"])
+def test_docstring_examples_run(module: str) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0
