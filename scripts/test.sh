@@ -40,3 +40,15 @@ python3 scripts/gen_docs.py --check
 tutorial_out="$(mktemp -d)"
 python3 docs/tutorial.py --out "$tutorial_out"
 rm -rf "$tutorial_out"
+
+step "fuzz smoke run (the long runs are in the closing notes; findings become regression tests)"
+# cargo fuzz needs nightly-only compiler flags; RUSTC_BOOTSTRAP lets the stable toolchain,
+# the only one this project's machines have, accept them for the fuzz build alone.
+command -v cargo-fuzz >/dev/null || cargo install --quiet --locked cargo-fuzz
+fuzz_corpus="$(mktemp -d)"
+cp fuzz/seeds/setup_file/* "$fuzz_corpus"/
+(cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run -O setup_file "$fuzz_corpus" -- -runs=20000 \
+  && RUSTC_BOOTSTRAP=1 cargo fuzz run -O geometry -- -runs=20000) > "$fuzz_corpus/log" 2>&1 \
+  || { tail -n 40 "$fuzz_corpus/log"; exit 1; }
+rm -rf "$fuzz_corpus"
+echo "fuzz smoke: 20000 runs per target, no crash"
