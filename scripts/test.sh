@@ -31,10 +31,6 @@ step "mypy and stubtest"
 python3 -m mypy
 python3 -m mypy.stubtest gravpy._gravpy
 
-step "pytest"
-# The package lives in python/, not at the root, so this tests the installed copy.
-python3 -m pytest python_tests -q
-
 step "docs: generated files up to date, and the tutorial runs"
 python3 scripts/gen_docs.py --check
 tutorial_out="$(mktemp -d)"
@@ -52,3 +48,7 @@ cp fuzz/seeds/setup_file/* "$fuzz_corpus"/
   || { tail -n 40 "$fuzz_corpus/log"; exit 1; }
 rm -rf "$fuzz_corpus"
 echo "fuzz smoke: 20000 runs per target, no crash"
+
+step "pytest"
+# The package lives in python/, not at the root, so this tests the installed copy.
+python3 -m pytest python_tests -q
