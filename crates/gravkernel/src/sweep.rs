@@ -28,6 +28,8 @@ pub struct Engine {
     nodes: DetectorNodes,
     packed: PackedNodes,
     clouds: Vec<PointCloud>,
+    /// Per rotor: maps onto itself under a half turn (checked once, here).
+    half_turn_symmetric: Vec<bool>,
 }
 
 /// Per-bar coefficients over a set of distances.
@@ -61,12 +63,16 @@ impl Engine {
         let clouds = (0..setup.rotor_count())
             .map(|k| setup.point_cloud(k, &resolution.bar, &resolution.body))
             .collect();
+        let half_turn_symmetric = (0..setup.rotor_count())
+            .map(|k| setup.is_half_turn_symmetric(k, &resolution.body))
+            .collect();
         Ok(Self {
             setup,
             resolution,
             packed: PackedNodes::new(&nodes),
             nodes,
             clouds,
+            half_turn_symmetric,
         })
     }
 
@@ -105,7 +111,7 @@ impl Engine {
         // (its force then repeats with period pi), else the full turn.
         let computed: Vec<usize> = (0..self.setup.rotor_count())
             .map(|k| {
-                let symmetric = self.setup.is_half_turn_symmetric(k, &self.resolution.body);
+                let symmetric = self.half_turn_symmetric[k];
                 if self.resolution.half_turn_symmetry && n.is_multiple_of(2) && symmetric {
                     n / 2
                 } else {
