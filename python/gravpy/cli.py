@@ -153,8 +153,13 @@ def _meta(setup: Setup, resolution: Resolution) -> dict[str, Any]:
 
 
 def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
-    if args.d0_count < 3:
-        raise ValueError(f"--d0-count = {args.d0_count} is not allowed: it must be at least 3")
+    if not 3 <= args.d0_count <= 10_000:
+        raise ValueError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to 10000")
+    if not (np.isfinite(args.d0_min) and np.isfinite(args.d0_max) and 0 < args.d0_min < args.d0_max):
+        raise ValueError(
+            f"--d0-min {args.d0_min} and --d0-max {args.d0_max} are not allowed: they must be "
+            "finite with 0 < d0-min < d0-max (m)"
+        )
     d0 = np.round(np.linspace(args.d0_min, args.d0_max, args.d0_count), 12)
     rows = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads, progress=progress)
     out = {
@@ -332,7 +337,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         f"gravpy: warning: {message}\n"
     )
     if args.command is None:
-        parser.print_help()
+        parser.print_help(sys.stderr)
         return 2
     try:
         _check_out(args)
@@ -359,6 +364,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         # The reader (e.g. `head`) went away: stop quietly, as Unix tools do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
+    except OSError as e:
+        # Files that cannot be written, a scheduler that cannot be reached, ...
+        print(f"gravpy: error: {e}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("gravpy: error: out of memory: ask for fewer samples, distances or nodes", file=sys.stderr)
+        return 2
     return 0
 
 

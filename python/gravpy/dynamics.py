@@ -760,6 +760,11 @@ def higher_modes(
     for name in MODE_NAMES:
         r = sweep(s, [d0], configs=[config], harmonics=[n], resolution=resolution, threads=threads, mode=name)
         forces[name] = 2.0 * complex(r.coefficient[0, 0, 0])
+    if forces.get("bending1", 1.0) == 0:
+        raise ValueError(
+            f"harmonic = {n} does not drive the first bending mode in this setup (half-turn-"
+            "symmetric bodies drive even harmonics only): no bending amplitude to compare with"
+        )
     result = modal_response(
         forces,
         s,

@@ -246,9 +246,11 @@ class GammaModel:
             raise ValueError(
                 f"d0 = {d0} m is outside the model grid {x[0]}..{x[-1]} m: extend the grid"
             )
-        lx, ly = np.log(x), np.log(np.abs(row))
-        k = int(np.clip(np.searchsorted(x, d0) - 1, 0, x.size - 2))
-        exponent = float(-(ly[k + 1] - ly[k]) / (lx[k + 1] - lx[k]))
+        # |Gamma| = 0 (an undriven harmonic) gives -inf here and is refused by the caller.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lx, ly = np.log(x), np.log(np.abs(row))
+            k = int(np.clip(np.searchsorted(x, d0) - 1, 0, x.size - 2))
+            exponent = float(-(ly[k + 1] - ly[k]) / (lx[k + 1] - lx[k]))
         if self.interpolation == "exact":
             r = sweep(self.setup, [d0], configs=[config], harmonics=[harmonic],
                       resolution=self.resolution, threads=self.threads)
@@ -457,6 +459,12 @@ def estimate_g(
     values = []
     for m in measurements:
         gamma, a = model.at(m.config, m.harmonic, m.d0)
+        if not (abs(gamma) > 0 and math.isfinite(abs(gamma))):
+            raise ValueError(
+                f"measurement {m.config} n = {m.harmonic} at d0 = {m.d0} m: the model's Gamma is "
+                f"{abs(gamma)} there (symmetric bars drive even harmonics only), so G cannot be "
+                "estimated from it"
+            )
         omega0 = 2 * math.pi * m.f0_hz
         # Eq. 2 solved for G; the modulus is the estimate, the argument the phase difference.
         g_c = m.velocity * omega0 / (m.q * gamma)
@@ -531,8 +539,8 @@ def synthetic_campaign(
     about 40 at 420 mm, n = 4, to 800 at 300 mm, n = 2; the paper reaches 500) is fitted with :func:`gravpy.fit_sdof`. Gamma is computed exactly
     at each d0.
     """
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise ValueError(f"n = {n!r} is not allowed: it must be an integer >= 1")
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100_000:
+        raise ValueError(f"n = {n!r} is not allowed: it must be an integer from 1 to 100000")
     s = setup if setup is not None else paper_setup()
     names = list(configs) if configs is not None else two_bar_configurations(s)
     hs = [int(h) for h in harmonics]

@@ -40,6 +40,8 @@ def _check(d0: FloatArray, y: FloatArray) -> None:
         )
     if not (np.all(np.isfinite(d0)) and np.all(d0 > 0)):
         raise ValueError("d0 must be finite and > 0 m")
+    if np.unique(d0).size < 3:
+        raise ValueError("d0 must hold at least 3 different distances for a power-law fit")
     if not (np.all(np.isfinite(y)) and np.all(y > 0)):
         raise ValueError("values must be finite and > 0 for a power-law fit")
 
@@ -65,6 +67,8 @@ def fit_power_law(
     PowerLawFit
     """
     x = np.asarray(d0, dtype=float)
+    if np.iscomplexobj(values):
+        raise ValueError("values must be real amplitudes (take abs() of complex Gamma first)")
     y = np.asarray(values, dtype=float)
     _check(x, y)
     slope, intercept = np.polyfit(np.log(x), np.log(y), 1)

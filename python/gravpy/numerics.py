@@ -70,13 +70,20 @@ def convergence_study(
             sweep(s, list(d0), configs=configs, harmonics=harmonics, resolution=r, threads=threads).gamma
         )
 
-    base = gamma(res)
-    rows = []
+    # Build (and so validate) every variant before computing anything.
     variants = [(axis, res.refined(axis)) for axis in RESOLUTION_AXES]
     variants.append(("coarsened", res.coarsened()))
     if s.bars and res.bar_model == "points":
         variants.append(("prism", res.replace(bar_model="prism")))
+    base = gamma(res)
+    driven = np.abs(base) > 0
+    if not np.any(driven):
+        raise ValueError(
+            f"Gamma is zero for harmonics {list(harmonics)} in this setup (half-turn-symmetric "
+            "bodies drive even harmonics only): nothing to converge"
+        )
+    rows = []
     for name, r in variants:
-        change = float(np.max(np.abs(gamma(r) - base) / np.abs(base)))
+        change = float(np.max(np.abs(gamma(r) - base)[driven] / np.abs(base)[driven]))
         rows.append(ConvergenceRow(name, change))
     return rows

@@ -372,8 +372,8 @@ def field_data(
     """
     s = setup if setup is not None else paper_setup()
     s.check_distance(float(d0))
-    if isinstance(points, bool) or not isinstance(points, int) or points < 2:
-        raise ValueError(f"points = {points!r} is not allowed: it must be an integer >= 2")
+    if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 100_000:
+        raise ValueError(f"points = {points!r} is not allowed: it must be an integer from 2 to 100000")
     if isinstance(turn_samples, bool) or not isinstance(turn_samples, int) or turn_samples < 2:
         raise ValueError(f"turn_samples = {turn_samples!r} is not allowed: it must be an integer >= 2")
     angles = [98.0] * s.rotor_count if angles_deg is None else [float(a) for a in angles_deg]

@@ -318,6 +318,8 @@ def fit_sdof(
     from scipy.optimize import least_squares  # imported here: it dominates the CLI start-up
 
     f, v = data.frequency, data.velocity
+    if not np.any(np.abs(v) > 0):
+        raise ValueError("the sweep has no resonance signal: every velocity is 0 m/s")
     n = f.size
     if n < len(PARAMETERS):
         raise ValueError(
@@ -368,6 +370,10 @@ def fit_sdof(
         chi2_reduced *= scale_v**2  # report the residual variance in (m/s)^2
     # To physical parameters: (f0, Q, amplitude, phase_deg, C_re, C_im).
     amp = abs(v0)
+    if not (amp > 0 and math.isfinite(amp)):
+        raise ValueError(
+            f"the sweep has no resonance signal: the fitted amplitude at resonance is {amp} m/s"
+        )
     phase = math.degrees(math.atan2(v0.imag, v0.real))
     jt = np.zeros((6, 6))
     jt[0, 0] = width

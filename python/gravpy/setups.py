@@ -8,6 +8,8 @@ raises ``ValueError`` naming the field (e.g. ``bars[0].mass``).
 from __future__ import annotations
 
 import dataclasses
+import math
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional, Union
@@ -214,8 +216,13 @@ class Setup:
     bodies: tuple[Body, ...] = ()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "bars", tuple(self.bars))
-        object.__setattr__(self, "bodies", tuple(self.bodies))
+        if not isinstance(self.detector, Detector):
+            raise ValueError(f"detector must be a gravpy.Detector, got {type(self.detector).__name__}")
+        for name in ("bars", "bodies"):
+            value = getattr(self, name)
+            if isinstance(value, (Bar, Cylinder, PointBody)) or not isinstance(value, (tuple, list)):
+                raise ValueError(f"{name} must be a tuple of bodies, got {type(value).__name__}")
+            object.__setattr__(self, name, tuple(value))
         _check_numbers("detector", self.detector)
         for name in ("gravitational_constant", "misalignment_deg"):
             value = getattr(self, name)
@@ -234,6 +241,8 @@ class Setup:
             if isinstance(body, Cylinder):
                 _check_numbers(f"bodies[{i}]", body, skip=("holes",))
                 for h, hole in enumerate(body.holes):
+                    if not isinstance(hole, Hole):
+                        raise ValueError(f"bodies[{i}].holes[{h}] must be a gravpy.Hole")
                     _check_numbers(f"bodies[{i}].holes[{h}]", hole)
         _gravpy.validate_setup(self.to_dict())
 
@@ -316,10 +325,18 @@ def _check_numbers(prefix: str, part: object, skip: tuple[str, ...] = ()) -> Non
         value = getattr(part, f.name)
         if value is None and f.default is None:
             continue
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise ValueError(
                 f"{prefix}.{f.name} = {value!r} is not allowed: it must be a real number"
             )
+        try:
+            as_float = float(value)
+        except OverflowError:
+            as_float = float("inf")
+        if not math.isfinite(as_float):
+            raise ValueError(f"{prefix}.{f.name} = {value!r} is not allowed: it must be finite")
+        # numpy scalars (float32, int64, ...) and ints are real numbers too; store plain floats.
+        object.__setattr__(part, f.name, as_float)
 
 
 def paper_setup() -> Setup:

@@ -3,6 +3,7 @@ them by superposition (DESIGN.md §2.5), and the detector response (§2.6)."""
 
 from __future__ import annotations
 
+import numbers
 import warnings
 from dataclasses import dataclass
 from typing import Any, Iterable, Optional, Sequence, Union
@@ -131,7 +132,13 @@ class SweepResult:
 
 
 def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
-    arr = np.atleast_1d(np.asarray(d0, dtype=np.float64))
+    try:
+        raw = np.asarray(d0)
+        if np.iscomplexobj(raw):
+            raise TypeError
+        arr = np.atleast_1d(np.asarray(raw, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ValueError(f"d0 = {d0!r} is not allowed: it must be real distances in m") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
     return np.ascontiguousarray(arr)
@@ -197,9 +204,27 @@ def sweep(
         )
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
+    if not isinstance(setup, Setup):
+        raise ValueError(f"setup must be a gravpy.Setup, got {type(setup).__name__}")
+    if not isinstance(resolution, Resolution):
+        raise ValueError(f"resolution must be a gravpy.Resolution, got {type(resolution).__name__}")
     distances = _as_distances(d0)
+    if isinstance(configs, str):
+        configs = [configs]
     names = list(configs) if configs is not None else setup.configuration_names()
-    harmonic_list = [int(n) for n in harmonics]
+    if isinstance(harmonics, numbers.Integral):
+        harmonics = [int(harmonics)]
+    harmonic_list: list[int] = []
+    for n in harmonics:
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < n < 2**31:
+            raise ValueError(
+                f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
+                f"{resolution.angles // 2} (half the angle samples)"
+            )
+        harmonic_list.append(int(n))
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
+                                or not 0 < threads <= 1024):
+        raise ValueError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
     # The extension takes unsigned integers: catch negative values here, where they still
     # give a ValueError naming the argument instead of an OverflowError.
     for n in harmonic_list:
@@ -208,8 +233,6 @@ def sweep(
                 f"harmonic = {n} is not allowed: it must be an integer from 1 to "
                 f"{resolution.angles // 2} (half the angle samples)"
             )
-    if threads is not None and int(threads) < 1:
-        raise ValueError(f"threads = {threads} is not allowed: it must be an integer >= 1")
     callback = None
     bar = None
     if progress:

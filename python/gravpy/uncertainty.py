@@ -455,9 +455,9 @@ def model_uncertainty(
         if c not in allowed:
             raise ValueError(f"config = {c!r} is not allowed: this setup has {allowed}")
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2 \
-            or int(samples) & (int(samples) - 1):
+            or int(samples) & (int(samples) - 1) or samples > 2**20:
         raise ValueError(
-            f"samples = {samples!r} is not allowed: it must be a power of two >= 2 "
+            f"samples = {samples!r} is not allowed: it must be a power of two from 2 to 2^20 "
             "(Sobol balance), e.g. 256, 1024 or 2048"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:

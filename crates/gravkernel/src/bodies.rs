@@ -290,6 +290,24 @@ impl Body {
                 }
                 for (h, hole) in holes.iter().enumerate() {
                     let g = |name: &str| format!("bodies[{index}].holes[{h}].{name}");
+                    // Overlapping holes would remove the shared material twice.
+                    for (e, other) in holes.iter().enumerate().take(h) {
+                        let (a, b) = (hole.angle, other.angle);
+                        let gap = (hole.distance * a.cos() - other.distance * b.cos())
+                            .hypot(hole.distance * a.sin() - other.distance * b.sin())
+                            - hole.radius
+                            - other.radius;
+                        if gap < 0.0 {
+                            return Err(crate::error::Error::OutOfRange {
+                                field: g("distance"),
+                                value: hole.distance,
+                                allowed: format!(
+                                    "such that hole {h} does not overlap hole {e} (they overlap by {:.6} m)",
+                                    -gap
+                                ),
+                            });
+                        }
+                    }
                     check_positive(&g("radius"), hole.radius, "m")?;
                     check_finite(&g("angle_deg"), hole.angle, "deg")?;
                     if !(hole.fill_density.is_finite() && hole.fill_density >= 0.0) {

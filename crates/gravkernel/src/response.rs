@@ -46,6 +46,14 @@ impl Response {
         let force = 2.0 * c;
         let gamma = force / (g * m_star);
         let velocity = gamma * (g * q / omega0);
+        let power = q * force.norm_sqr() / (2.0 * m_star * omega0);
+        if !(gamma.norm().is_finite() && velocity.norm().is_finite() && power.is_finite()) {
+            return Err(Error::NonFinite(format!(
+                "the response to harmonic {n} overflows (|F_n| = {:e} N): are the masses and \
+                 sizes physical?",
+                force.norm()
+            )));
+        }
         Ok(Self {
             harmonic: n,
             coefficient: c,
@@ -54,7 +62,7 @@ impl Response {
             gamma,
             velocity,
             displacement_amplitude: velocity.norm() / omega0,
-            power: q * force.norm_sqr() / (2.0 * m_star * omega0),
+            power,
         })
     }
 }

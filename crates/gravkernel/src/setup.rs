@@ -95,7 +95,8 @@ impl Setup {
                 let (a, b) = (self.centre(i, 0.0), self.centre(j, 0.0));
                 let (a_lo, a_hi) = self.z_extent(i);
                 let (b_lo, b_hi) = self.z_extent(j);
-                let z_overlap = a[2] + a_lo < b[2] + b_hi && b[2] + b_lo < a[2] + a_hi;
+                // Touching counts: two bodies of no height at the same place collide too.
+                let z_overlap = a[2] + a_lo <= b[2] + b_hi && b[2] + b_lo <= a[2] + a_hi;
                 let gap =
                     (a[0] - b[0]).hypot(a[1] - b[1]) - self.swept_radius(i) - self.swept_radius(j);
                 if z_overlap && gap <= 0.0 {
@@ -238,7 +239,7 @@ impl Setup {
         let [x, y_at_zero, _] = self.centre(index, 0.0);
         let dx = (-x).max(x - self.detector.length).max(0.0);
         let r = self.swept_radius(index);
-        if dx >= r {
+        if dx > r {
             0.0
         } else {
             (0.5 * self.detector.width + (r * r - dx * dx).sqrt() - y_at_zero).max(0.0)
