@@ -121,3 +121,12 @@ def test_numpy_scalars_are_real_numbers() -> None:
     t = s.replace(bars=(dataclasses.replace(b, x=np.float64(0.1)), s.bars[1]))
     assert isinstance(t.bars[0].mass, float)
     gravpy.sweep(t, [0.3], configs=["CCW-CW"], harmonics=[2])
+
+
+def test_budget_refuses_nan_and_negative_optional_rows() -> None:
+    from gravpy.budget import measurement_budget
+
+    for kw in ({"gamma_phase_su_deg": float("nan")}, {"gamma_phase_su_deg": -1.0},
+               {"statistical_all": float("nan")}, {"phase_stat_su_deg": -0.1}):
+        with pytest.raises(ValueError, match=next(iter(kw))):
+            measurement_budget(d0=0.296, exponent=5.83, **kw)  # type: ignore[arg-type]

@@ -293,6 +293,11 @@ def measurement_budget(
         ("systematics.crosstalk", systematics.crosstalk),
     ):
         _check(name, v)
+    for name, opt in (("gamma_phase_su_deg", gamma_phase_su_deg),
+                      ("phase_stat_su_deg", phase_stat_su_deg),
+                      ("statistical_all", statistical_all)):
+        if opt is not None:
+            _check(name, opt)
     if isinstance(n_measurements, bool) or not isinstance(n_measurements, int) or n_measurements < 1:
         raise ValueError(f"n_measurements = {n_measurements!r} is not allowed: it must be an integer >= 1")
     s = systematics
