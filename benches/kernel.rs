@@ -14,6 +14,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use gravkernel::kernel::{self, KernelPath, PackedNodes};
 use gravkernel::*;
+use nalgebra::Vector3;
 use std::hint::black_box;
 use std::ops::ControlFlow;
 use std::time::Duration;
@@ -35,21 +36,15 @@ fn interactions_per_distance(setup: &Setup, res: &Resolution) -> u64 {
     (setup.bars.len() * angles * res.bar.points() * res.detector_nodes()) as u64
 }
 
-/// Bar 1 of the paper turned by `phi` about its centre at (x, d0, z), rotation written out.
+/// Bar 1 of the paper turned by `phi` about its centre at (x, d0, z), placed as the engine does.
 fn placed_bar(setup: &Setup, res: &Resolution, phi: f64, d0: f64) -> PointCloud {
-    let bar = &setup.bars[0];
-    let cloud = bar.point_cloud(&res.bar);
-    let (sin, cos) = phi.sin_cos();
-    PointCloud {
-        x: (0..cloud.len())
-            .map(|i| bar.x + cos * cloud.x[i] - sin * cloud.y[i])
-            .collect(),
-        y: (0..cloud.len())
-            .map(|i| d0 + sin * cloud.x[i] + cos * cloud.y[i])
-            .collect(),
-        z: cloud.z.iter().map(|z| bar.z + z).collect(),
-        m: cloud.m.clone(),
-    }
+    let mut placed = PointCloud::default();
+    setup.bars[0].point_cloud(&res.bar).place_into(
+        phi,
+        Vector3::from(setup.centre(0, d0)),
+        &mut placed,
+    );
+    placed
 }
 
 fn bench_kernel(c: &mut Criterion) {
