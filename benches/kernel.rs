@@ -12,11 +12,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
-use gravkernel::kernel::{self, KernelPath, PackedNodes};
+use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes};
 use gravkernel::*;
 use nalgebra::Vector3;
 use std::hint::black_box;
-use std::ops::ControlFlow;
 use std::time::Duration;
 
 /// `count` distances evenly spaced from `from` to `to` inclusive.
@@ -95,15 +94,11 @@ fn bench_distance(c: &mut Criterion) {
         group.bench_function(format!("d0=0.3/{label}"), |b| {
             b.iter(|| {
                 let a = engine.bar_coefficients(black_box(0.3)).unwrap();
-                let sweep = Sweep {
-                    distances: vec![0.3],
-                    coefficients: vec![a],
-                    angles: res.angles,
-                };
+                let sweep = Sweep::new(setup.clone(), vec![0.3], vec![a], res.angles).unwrap();
                 let mut total = 0.0;
                 for config in &configs {
                     for n in [2, 4] {
-                        total += sweep.response(&setup, config, 0, n).unwrap().power;
+                        total += sweep.response(config, 0, n).unwrap().power;
                     }
                 }
                 total
@@ -147,11 +142,7 @@ fn bench_table2(c: &mut Criterion) {
         }
         group.throughput(Throughput::Elements(count));
         group.bench_function(label, |b| {
-            b.iter(|| {
-                engine
-                    .sweep(black_box(&distances), |_, _| ControlFlow::Continue(()))
-                    .unwrap()
-            })
+            b.iter(|| engine.sweep(black_box(&distances)).unwrap())
         });
     }
     group.finish();

@@ -35,6 +35,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 stage "cargo test --release (physics at full size, the fuzz corpus replayed, doctests)"
 cargo test --workspace --release
 
+stage "gravkernel without its default features (no rayon, no serde): unit tests"
+cargo test --release --quiet -p gravkernel --no-default-features --lib
+
 stage "cargo bench --no-run"
 cargo bench --workspace --no-run
 

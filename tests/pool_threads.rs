@@ -5,7 +5,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use gravkernel::parallel::{with_threads, CACHED_POOL_THREADS};
+use gravkernel::low_level::CACHED_POOL_THREADS;
+use gravkernel::with_threads;
 
 /// Threads of this process, from /proc (Linux); `None` elsewhere.
 fn os_threads() -> Option<usize> {
@@ -33,7 +34,7 @@ fn evicted_pools_leave_no_threads_behind() {
     let bound = base + CACHED_POOL_THREADS + 100;
     assert!(peak <= bound, "{peak} threads at the peak, over {bound}");
     // Sampled right after the calls, with nothing left to finish: every evicted thread joined.
-    let cached: usize = gravkernel::parallel::cached_pool_sizes().iter().sum();
+    let cached: usize = gravkernel::low_level::cached_pool_sizes().iter().sum();
     assert!(
         os_threads().unwrap() <= base + cached,
         "{} threads, base {base} + cached {cached}",

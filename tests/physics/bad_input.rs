@@ -106,7 +106,7 @@ fn invalid_fields_are_named() {
         ),
         "harmonic",
     );
-    assert_out_of_range(parallel::with_threads(Some(0), || ()), "threads");
+    assert_out_of_range(with_threads(Some(0), || ()), "threads");
 }
 
 /// The bars' swept discs (radius hypot(l/2, w/2)) must clear the beam (half width w_d/2):

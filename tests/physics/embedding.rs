@@ -146,9 +146,7 @@ fn forces_along_configuration_angles_give_the_harmonic_path_coefficients() {
     };
     let engine = Engine::new(setup.clone(), resolution).unwrap();
     let d0 = 0.32;
-    let sweep = engine
-        .sweep(&[d0], |_, _| std::ops::ControlFlow::Continue(()))
-        .unwrap();
+    let sweep = engine.sweep(&[d0]).unwrap();
     let omega = 2.0 * PI * 3.0;
     let n = engine.resolution().angles;
     for config in all_configurations(2).unwrap() {
@@ -167,9 +165,7 @@ fn forces_along_configuration_angles_give_the_harmonic_path_coefficients() {
             .collect();
         let got = fft(&samples);
         for (h, got_h) in got.iter().enumerate().take(5).skip(1) {
-            let expected = sweep
-                .configuration_coefficient(&setup, &config, 0, h)
-                .unwrap();
+            let expected = sweep.configuration_coefficient(&config, 0, h).unwrap();
             let scale = samples.iter().fold(0.0, |m: f64, f| m.max(f.abs()));
             assert!(
                 (got_h - expected).norm() < 1e-11 * scale,

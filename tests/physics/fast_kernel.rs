@@ -1,7 +1,7 @@
 //! 7. Fast kernel vs reference, and thread-count independence.
 
 use crate::support::*;
-use gravkernel::kernel::{self, KernelPath, PackedNodes};
+use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes};
 use gravkernel::*;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -143,7 +143,7 @@ fn results_do_not_depend_on_the_thread_count() {
             .collect()
     };
     let run = |threads: Option<usize>| {
-        parallel::with_threads(threads, || bits(engine.bar_coefficients(0.31).unwrap())).unwrap()
+        with_threads(threads, || bits(engine.bar_coefficients(0.31).unwrap())).unwrap()
     };
     let one = run(Some(1));
     assert_eq!(one, run(Some(2)));

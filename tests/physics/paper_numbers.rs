@@ -6,11 +6,9 @@ use gravkernel::*;
 fn paper_numbers() {
     let setup = Setup::paper();
     let engine = Engine::new(setup.clone(), Resolution::converged()).unwrap();
-    let sweep = engine
-        .sweep(&[0.296, 0.3], |_, _| std::ops::ControlFlow::Continue(()))
-        .unwrap();
+    let sweep = engine.sweep(&[0.296, 0.3]).unwrap();
     let config = |name: &str| Configuration::parse_for_rotors(name, 2).unwrap();
-    let response = |name: &str, i: usize, n: usize| sweep.response(&setup, &config(name), i, n);
+    let response = |name: &str, i: usize, n: usize| sweep.response(&config(name), i, n);
 
     // Sec. 3: dissipated power at d0 = 296 mm, n = 2, CW-CCW: 3.75e-18 W.
     let power = response("CW-CCW", 0, 2).unwrap().power;

@@ -1,7 +1,7 @@
 //! 2. Symmetries of the paper's setup with identical bars (paper App. A, docs/design.md#configurations).
 
 use crate::support::*;
-use gravkernel::kernel::{self, PackedNodes};
+use gravkernel::low_level::{self as kernel, PackedNodes};
 use gravkernel::*;
 use std::f64::consts::PI;
 
@@ -56,14 +56,9 @@ fn identical_bars_symmetries() {
                     "d0={d0} n={n} {d:?}-{d:?}: total {sum} is not real"
                 );
                 // A zero phase also means zero phase through the high-level path.
-                let sweep = Sweep {
-                    distances: vec![d0],
-                    coefficients: vec![a.clone()],
-                    angles: full_res.angles,
-                };
-                let r = sweep
-                    .response(&setup, &Configuration(vec![d, d]), 0, n)
-                    .unwrap();
+                let sweep =
+                    Sweep::new(setup.clone(), vec![d0], vec![a.clone()], full_res.angles).unwrap();
+                let r = sweep.response(&Configuration(vec![d, d]), 0, n).unwrap();
                 assert!(r.force_phase.sin().abs() < 1e-9, "{}", r.force_phase);
             }
         }

@@ -11,7 +11,6 @@
 //! exponents that differ by a few hundredths. No fitting crate is needed for it.
 
 use gravkernel::{all_names, Configuration, Engine, Resolution, Setup};
-use std::ops::ControlFlow;
 
 /// The paper's Table 2 exponents (n = 2, n = 4); the single-bar column applies to all four
 /// single-bar configurations.
@@ -39,7 +38,7 @@ fn main() -> Result<(), gravkernel::Error> {
 
     // Each bar is computed once per distance; every configuration follows by superposition.
     let distances: Vec<f64> = (0..=6).map(|i| 0.300 + 0.050 * f64::from(i)).collect();
-    let sweep = engine.sweep(&distances, |_done, _total| ControlFlow::Continue(()))?;
+    let sweep = engine.sweep(&distances)?;
 
     let omega0 = setup.detector.angular_frequency();
     println!(
@@ -60,11 +59,7 @@ fn main() -> Result<(), gravkernel::Error> {
         let config = Configuration::parse(&name, &setup)?;
         for n in [2usize, 4] {
             let gamma = (0..distances.len())
-                .map(|i| {
-                    sweep
-                        .response(&setup, &config, i, n)
-                        .map(|r| r.gamma.norm())
-                })
+                .map(|i| sweep.response(&config, i, n).map(|r| r.gamma.norm()))
                 .collect::<Result<Vec<f64>, _>>()?;
             let log_g: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
             let a = -slope(&log_d, &log_g);
@@ -80,7 +75,7 @@ fn main() -> Result<(), gravkernel::Error> {
 
     // The detector's response at one point, as in the paper's Sec. 3.
     let config = Configuration::parse("CW-CCW", &setup)?;
-    let response = sweep.response(&setup, &config, 0, 2)?;
+    let response = sweep.response(&config, 0, 2)?;
     println!(
         "CW-CCW, n = 2, d0 = 300 mm: |v_b0| = {:.1} nm/s, displacement {:.0} pm, dissipated power {:.3e} W",
         response.velocity.norm() * 1e9,

@@ -164,8 +164,8 @@ fn run() -> gravkernel::Result<bool> {
         "constant speed vs the harmonic steady state",
         steady_error(&drive, &constant, &x, step, window),
     );
-    let sweep = engine.sweep(&[d0], |_, _| std::ops::ControlFlow::Continue(()))?;
-    let response = sweep.response(&setup, &config, 0, 2)?;
+    let sweep = engine.sweep(&[d0])?;
+    let response = sweep.response(&config, 0, 2)?;
     let count = (window / step).round() as usize;
     let last = x.len() - 1;
     // X_2 = (2 / T) integral of x e^{-2 i Omega t}, by the trapezoidal rule over whole periods.

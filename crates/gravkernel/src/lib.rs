@@ -16,9 +16,9 @@
 //!
 //! let setup = Setup::paper();
 //! let engine = Engine::new(setup.clone(), Resolution::converged())?;
-//! let sweep = engine.sweep(&[0.3], |_, _| std::ops::ControlFlow::Continue(()))?;
+//! let sweep = engine.sweep(&[0.3])?;
 //! let config = Configuration::parse("CW-CCW", &setup)?;
-//! let response = sweep.response(&setup, &config, 0, 2)?;
+//! let response = sweep.response(&config, 0, 2)?;
 //! println!("|Gamma| = {:.4e} kg/m^2, v = {:.3e} m/s", response.gamma.norm(), response.velocity.norm());
 //! assert!(response.velocity.norm() > 1e-8 && response.velocity.norm() < 1e-6);
 //! # Ok::<(), gravkernel::Error>(())
@@ -74,12 +74,12 @@
 //! | [`numerics`] | `quadrature`, `harmonics`, `resolution` | Gauss-Legendre rules, harmonic coefficients, the [`Resolution`] and the sampling rules of every stage | - |
 //! | [`geometry`] | `cloud`, `bar`, `cylinder`, `body`, `prism`, `rod` | the rotors, one file per kind of body, and the closed-form cuboid and rod fields | numerics |
 //! | [`detector`] | `beam`, `modes`, `spline`, `nodes` | the free-free beam, its mode shapes (analytic or sampled), the quadrature nodes on it | numerics |
-//! | [`kernel`] | `dispatch`, `packed`, `portable`, `x86` | the force kernel: Newton's law between point masses and nodes, projected on the mode | geometry, detector |
+//! | `kernel` (its API in [`low_level`]) | `dispatch`, `packed`, `portable`, `x86` | the force kernel: Newton's law between point masses and nodes, projected on the mode | geometry, detector |
 //! | [`setup`] | `experiment`, `validation`, `spec`, `conversion`, `toml_file`, `schema` | the experiment and its checks; the setup file, its TOML form and its JSON schema | geometry, detector, numerics |
 //! | [`engine`] | `sweep`, `configuration`, `response`, `grid`, `field` | the sweep over distances, configurations by superposition, the detector's response, the response grid | kernel, setup, geometry, detector, numerics |
 //! | [`dynamics`] | `oscillator`, `noise`, `jitter`, `modal`, `energy` | phase jitter, higher modes with the suspension, energy flow | engine, setup, detector |
 //! | [`error`], [`limits`] | | the error type; the caps and the cost budget | - |
-//! | [`parallel`], [`cancel`] | | thread pools; cancellation (Ctrl-C) | limits |
+//! | `parallel` ([`with_threads`]), [`cancel`] | `pools`, `iter` | thread pools, or the calling thread without the `parallel` feature; cancellation (Ctrl-C) | limits |
 //!
 //! Only `kernel/x86.rs` may hold `unsafe` code (the SIMD loops); the crate denies it elsewhere.
 //! The flat names re-exported here ([`Engine`], [`Setup`], [`Resolution`], ...) are the API;
@@ -98,11 +98,33 @@ pub mod dynamics;
 pub mod engine;
 pub mod error;
 pub mod geometry;
-pub mod kernel;
+pub(crate) mod kernel;
 pub mod limits;
 pub mod numerics;
-pub mod parallel;
+pub(crate) mod parallel;
 pub mod setup;
+
+/// The force kernel and the thread pools, for benchmarks, tests and callers that pack their
+/// own nodes. The engine's API above is what most programs need; what is here follows the
+/// kernel's internals and may change in any release, without the deprecation period the
+/// rest of the crate keeps.
+///
+/// - [`modal_sum`](low_level::modal_sum) is the sum S = sum_n sum_e m_e p_n . (r_e - r_n) /
+///   |r_e - r_n|^3 over [`PackedNodes`](low_level::PackedNodes) and a
+///   [`PointCloud`], on the fastest path the CPU has; the modal force is
+///   G S (paper Eq. 1). [`modal_sum_with`](low_level::modal_sum_with) forces a
+///   [`KernelPath`](low_level::KernelPath), and [`modal_sum_reference`](low_level::modal_sum_reference)
+///   is the plain double loop the paths are tested against.
+/// - [`cached_pool_sizes`](low_level::cached_pool_sizes) shows the pools
+///   [`with_threads`] keeps (feature `parallel`).
+pub mod low_level {
+    pub use crate::kernel::{
+        field_over_g, modal_sum, modal_sum_reference, modal_sum_with, KernelPath, PackedNodes,
+        LANES,
+    };
+    #[cfg(feature = "parallel")]
+    pub use crate::parallel::{cached_pool_sizes, CACHED_POOLS, CACHED_POOL_THREADS};
+}
 
 pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};
 pub use engine::{
@@ -115,7 +137,10 @@ pub use num_complex::Complex64;
 pub use numerics::{
     AxisRule, BarModel, BarRule, BodyRule, DetectorModel, DetectorRule, Resolution, RotorSeries,
 };
-pub use setup::{setup_json_schema, Setup, SetupSpec, G_CODATA_2018};
+pub use parallel::with_threads;
+#[cfg(feature = "serde")]
+pub use setup::setup_json_schema;
+pub use setup::{Setup, SetupSpec, G_CODATA_2018};
 /// The linear-algebra and complex-number crates of the public signatures (e.g.
 /// [`PointCloud::place_into`] takes a `nalgebra::Vector3`), so that an embedder needs no
 /// dependency of its own on them, nor has to match their versions.

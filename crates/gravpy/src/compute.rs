@@ -6,7 +6,7 @@
 use crate::convert::{field_points_from_py, resolution_from_py, setup_from_py};
 use crate::errors::{errors_class, interruptible, interruptible_with_progress, KernelError};
 use gravkernel::limits::Budget;
-use gravkernel::parallel::with_threads;
+use gravkernel::with_threads;
 use gravkernel::{Complex64, Engine, Mode, Response, ResponseGrid, SampledMode, Sweep, SweepGrid};
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -66,9 +66,7 @@ pub fn sweep<'py>(
     })?;
     // The responses first: an overflowing response is the error to report, before the
     // round-off scale of the same overflowing terms.
-    let responses = grid
-        .responses(&sweep, engine.setup(), &mode)
-        .map_err(KernelError)?;
+    let responses = grid.responses(&sweep, &mode).map_err(KernelError)?;
     let roundoff = interruptible(py, |cancel| {
         with_threads(threads, || engine.sample_roundoff(&grid.distances, cancel)).and_then(|r| r)
     })?;

@@ -5,8 +5,8 @@
 use crate::convert::{field_points_from_py, resolution_from_py, setup_from_py};
 use crate::errors::{conversion_error, interruptible, KernelError};
 use gravkernel::limits::Budget;
-use gravkernel::parallel::with_threads;
 use gravkernel::setup::{BarSpec, BodySpec};
+use gravkernel::with_threads;
 use gravkernel::{Bar, Body, Complex64, Engine, FieldSource};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;

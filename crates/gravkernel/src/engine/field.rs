@@ -7,8 +7,8 @@ use crate::geometry::PointCloud;
 use crate::kernel;
 use crate::limits::MAX_FIELD_POINTS;
 use crate::numerics::BarModel;
+use crate::parallel::iter::*;
 use nalgebra::Vector3;
-use rayon::prelude::*;
 
 /// Refuses more than [`MAX_FIELD_POINTS`] field points (before they are copied or computed).
 pub fn check_field_points(points: usize) -> Result<()> {

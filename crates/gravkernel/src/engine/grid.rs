@@ -95,7 +95,8 @@ impl SweepGrid {
     ///
     /// For any mode but the first bending one, Gamma = 2 c_n / (G m*) uses that mode's own
     /// modal mass m* (paper Eq. 2 with the mode's m*).
-    pub fn responses(&self, sweep: &Sweep, setup: &Setup, mode: &Mode) -> Result<ResponseGrid> {
+    pub fn responses(&self, sweep: &Sweep, mode: &Mode) -> Result<ResponseGrid> {
+        let setup = sweep.setup();
         let nd = self.distances.len();
         if sweep.distances != self.distances {
             return Err(Error::OutOfRange {
@@ -112,7 +113,7 @@ impl SweepGrid {
         for config in &self.configurations {
             for &n in &self.harmonics {
                 for i in 0..nd {
-                    let mut r = sweep.response(setup, config, i, n)?;
+                    let mut r = sweep.response(config, i, n)?;
                     if !resonant {
                         r.gamma = 2.0 * r.coefficient / (g * modal_mass);
                     }
@@ -123,7 +124,7 @@ impl SweepGrid {
         let mut static_force = Vec::with_capacity(shape[0] * nd);
         for config in &self.configurations {
             for i in 0..nd {
-                static_force.push(sweep.configuration_coefficient(setup, config, i, 0)?.re);
+                static_force.push(sweep.configuration_coefficient(config, i, 0)?.re);
             }
         }
         Ok(ResponseGrid {

@@ -7,7 +7,7 @@ use crate::error::Error;
 use crate::geometry::Bar;
 use crate::limits::{Budget, MAX_DISTANCES, MAX_ROTORS};
 use crate::numerics::{AxisRule, BarRule, DetectorRule, Resolution};
-use crate::parallel::{cached_pool_sizes, with_threads, CACHED_POOLS, CACHED_POOL_THREADS};
+use crate::parallel::with_threads;
 use crate::setup::Setup;
 use proptest::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -124,11 +124,9 @@ fn a_setup_at_the_rotor_cap_computes_one_configuration() {
     let engine = Engine::new(setup.clone(), coarse(16)).unwrap();
     let config = vec![["CW"; MAX_ROTORS].join("-")];
     let grid = SweepGrid::new(&setup, &coarse(16), &config, &[2], &[0.3]).unwrap();
-    let sweep = engine
-        .sweep(&[0.3], |_, _| std::ops::ControlFlow::Continue(()))
-        .unwrap();
+    let sweep = engine.sweep(&[0.3]).unwrap();
     let mode = Mode::named("bending1", &setup.detector).unwrap();
-    let out = grid.responses(&sweep, &setup, &mode).unwrap();
+    let out = grid.responses(&sweep, &mode).unwrap();
     assert!(out.responses[0].gamma.norm() > 0.0);
 }
 
@@ -137,22 +135,17 @@ fn the_nyquist_harmonic_is_refused_everywhere_naming_harmonic_and_angles() {
     let setup = Setup::paper();
     let ok = vec!["CCW-CW".to_string()];
     let engine = Engine::new(setup.clone(), coarse(16)).unwrap();
-    let sweep = engine
-        .sweep(&[0.3], |_, _| std::ops::ControlFlow::Continue(()))
-        .unwrap();
+    let sweep = engine.sweep(&[0.3]).unwrap();
     let config = Configuration::parse_for_rotors("CCW-CW", 2).unwrap();
     // The coefficient is stored (the FFT's last bin) but no response is made from it.
     assert_eq!(sweep.coefficients[0][0].len(), 9);
-    let err = sweep
-        .response(&setup, &config, 0, 8)
-        .unwrap_err()
-        .to_string();
+    let err = sweep.response(&config, 0, 8).unwrap_err().to_string();
     assert!(err.starts_with("harmonic = 8 is not allowed"), "{err}");
     assert!(
         err.contains("Nyquist harmonic angles / 2 = 8 at 16 angles"),
         "{err}"
     );
-    sweep.response(&setup, &config, 0, 7).unwrap();
+    sweep.response(&config, 0, 7).unwrap();
     let err = SweepGrid::new(&setup, &coarse(64), &ok, &[32], &[0.3]).unwrap_err();
     assert!(err.to_string().contains("from 1 to 31"), "{err}");
     // With an odd count the last bin is a genuine harmonic.
@@ -240,12 +233,8 @@ fn work_over_the_budget_is_refused_before_the_nodes_are_built_unless_forced() {
     let engine = Engine::for_distances(setup.clone(), coarse(16), &mode, tiny, 3);
     assert!(matches!(engine, Err(Error::TooLarge { .. })));
     let tight = small.clone().with_budget(tiny);
-    assert!(tight
-        .sweep(&[0.3, 0.4, 0.5], |_, _| std::ops::ControlFlow::Continue(()))
-        .is_err());
-    assert!(tight
-        .sweep(&[0.3, 0.4], |_, _| std::ops::ControlFlow::Continue(()))
-        .is_ok());
+    assert!(tight.sweep(&[0.3, 0.4, 0.5]).is_err());
+    assert!(tight.sweep(&[0.3, 0.4]).is_ok());
     let forced = Engine::for_distances(setup, coarse(16), &mode, Budget::forced(true), 3);
     assert!(forced.is_ok());
 }
@@ -257,9 +246,7 @@ fn more_distances_than_the_cap_are_refused_naming_d0() {
         .unwrap()
         .with_budget(Budget::unlimited());
     let d0 = vec![0.3; MAX_DISTANCES + 1];
-    let err = engine
-        .sweep(&d0, |_, _| std::ops::ControlFlow::Continue(()))
-        .unwrap_err();
+    let err = engine.sweep(&d0).unwrap_err();
     assert_eq!(
         err.to_string(),
         "d0 = 10001 is not allowed: it must be at most 10000 distances per sweep"
@@ -349,19 +336,4 @@ fn an_interrupt_cancels_tokens_made_before_it_only() {
     let after = crate::cancel::CancelToken::new();
     assert!(before.poll() && before.flag().load(Ordering::Relaxed));
     assert!(!after.poll());
-}
-
-#[test]
-fn the_pool_cache_stays_small_whatever_the_thread_counts() {
-    // Other tests share the cache and may run meanwhile: only bounds are checked.
-    for n in 1..=40 {
-        let used = with_threads(Some(n), rayon::current_num_threads).unwrap();
-        assert_eq!(used, n);
-        let sizes = cached_pool_sizes();
-        assert!(sizes.len() <= CACHED_POOLS, "{sizes:?}");
-        assert!(
-            sizes.iter().sum::<usize>() <= CACHED_POOL_THREADS + 64,
-            "{sizes:?}"
-        );
-    }
 }

@@ -7,8 +7,8 @@ use crate::error::{Error, Result};
 use crate::geometry::PointCloud;
 use crate::kernel;
 use crate::numerics::RotorSeries;
+use crate::parallel::iter::*;
 use nalgebra::Vector3;
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 impl Engine {

@@ -8,8 +8,8 @@ use super::sweep::Engine;
 use crate::error::{Error, Result};
 use crate::geometry::PointCloud;
 use crate::kernel::{self, LANES};
+use crate::parallel::iter::*;
 use nalgebra::Vector3;
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Angles (as fractions of the computed range) at which the magnitude sum is taken: the sum of
@@ -32,7 +32,7 @@ impl Engine {
     /// the modal force, N (`[i][k]`).
     ///
     /// The sample is summed lane by lane (one lane per node, `s` sources each), then block by
-    /// block ([`kernel::term_magnitudes`] measures the magnitudes of that summation at the
+    /// block (the kernel's `term_magnitudes` replays that summation with magnitudes at the
     /// sample's angle). Rounding errors are half an ulp, independent from one operation to
     /// the next, so their r.m.s. adds in quadrature: each term rounds a few times (coordinates,
     /// r^2, r^3, the division, the projection), each lane's partial sums grow to its

@@ -14,10 +14,10 @@ use crate::kernel::{self, PackedNodes, LANES};
 use crate::limits::{Budget, MAX_DISTANCES};
 use crate::numerics::harmonics;
 use crate::numerics::resolution::{BarModel, Resolution};
+use crate::parallel::iter::*;
 use crate::setup::Setup;
 use nalgebra::Vector3;
 use num_complex::Complex64;
-use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -48,9 +48,12 @@ pub(super) const CLOSED_FORM_COST: usize = 16;
 /// Closed-form node evaluations between two looks at the cancel flag.
 const CLOSED_FORM_PIECE: usize = TASK_INTERACTIONS / CLOSED_FORM_COST;
 
-/// Per-bar coefficients over a set of distances.
+/// Per-bar coefficients over a set of distances, with the setup they were computed from (so
+/// that configurations and responses need nothing more).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
+    /// The setup: phase offsets, detector and G for [`Sweep::response`].
+    setup: Setup,
     /// Distances d0, m.
     pub distances: Vec<f64>,
     /// `coefficients[i][k][n]`: distance i, bar k, harmonic n = 0 ..= angles/2, over the bar's
@@ -378,11 +381,17 @@ impl Engine {
             .collect()
     }
 
-    /// Per-bar coefficients at every distance. `progress(done, total)` runs on the calling
-    /// thread after each distance; returning `ControlFlow::Break` stops with
-    /// [`Error::Interrupted`]. Refuses more than [`MAX_DISTANCES`] distances and work over
-    /// the budget before computing anything.
-    pub fn sweep(
+    /// Per-bar coefficients at every distance. Refuses more than [`MAX_DISTANCES`]
+    /// distances and work over the budget before computing anything.
+    pub fn sweep(&self, distances: &[f64]) -> Result<Sweep> {
+        self.sweep_cancellable(distances, &AtomicBool::new(false), |_, _| {
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// As [`Engine::sweep`], with `progress(done, total)` run on the calling thread after
+    /// each distance; returning `ControlFlow::Break` stops with [`Error::Interrupted`].
+    pub fn sweep_with_progress(
         &self,
         distances: &[f64],
         progress: impl FnMut(usize, usize) -> ControlFlow<()>,
@@ -390,8 +399,8 @@ impl Engine {
         self.sweep_cancellable(distances, &AtomicBool::new(false), progress)
     }
 
-    /// As [`Engine::sweep`], also stopping with [`Error::Interrupted`] within a task piece
-    /// (a few ms) of `cancel` being set.
+    /// As [`Engine::sweep_with_progress`], also stopping with [`Error::Interrupted`] within a
+    /// task piece (a few ms) of `cancel` being set.
     pub fn sweep_cancellable(
         &self,
         distances: &[f64],
@@ -410,6 +419,7 @@ impl Engine {
             }
         }
         Ok(Sweep {
+            setup: self.setup.clone(),
             distances: distances.to_vec(),
             coefficients,
             angles: self.resolution.angles,
@@ -418,6 +428,64 @@ impl Engine {
 }
 
 impl Sweep {
+    /// A sweep from coefficients computed elsewhere (e.g. one distance's
+    /// [`Engine::bar_coefficients`]), for the rotors of `setup`. Refuses shapes that do not
+    /// fit: one row per distance, one series per rotor, `angles / 2 + 1` harmonics each.
+    pub fn new(
+        setup: Setup,
+        distances: Vec<f64>,
+        coefficients: Vec<Vec<Vec<Complex64>>>,
+        angles: usize,
+    ) -> Result<Self> {
+        let invalid = |field: &str, reason: String| Error::Invalid {
+            field: field.into(),
+            reason,
+        };
+        if coefficients.len() != distances.len() {
+            return Err(invalid(
+                "coefficients",
+                format!(
+                    "{} row(s) for {} distance(s): one per distance",
+                    coefficients.len(),
+                    distances.len()
+                ),
+            ));
+        }
+        let rotors = setup.rotor_count();
+        let harmonics = angles / 2 + 1;
+        for per_rotor in &coefficients {
+            if per_rotor.len() != rotors {
+                return Err(invalid(
+                    "coefficients",
+                    format!(
+                        "{} series for the setup's {rotors} rotor(s)",
+                        per_rotor.len()
+                    ),
+                ));
+            }
+            if let Some(c) = per_rotor.iter().find(|c| c.len() != harmonics) {
+                return Err(invalid(
+                    "coefficients",
+                    format!(
+                        "{} harmonic(s) per series: {angles} angles give {harmonics}",
+                        c.len()
+                    ),
+                ));
+            }
+        }
+        Ok(Self {
+            setup,
+            distances,
+            coefficients,
+            angles,
+        })
+    }
+
+    /// The setup the sweep was computed for.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
     /// The per-rotor coefficients flattened in row-major order over (distance, rotor,
     /// harmonic n = 0 ..= angles/2).
     pub fn flat_coefficients(&self) -> Vec<Complex64> {
@@ -430,7 +498,6 @@ impl Sweep {
     /// Total coefficient c_n of `config` at distance index `i`, using the bars' phase offsets.
     pub fn configuration_coefficient(
         &self,
-        setup: &Setup,
         config: &Configuration,
         i: usize,
         n: usize,
@@ -459,21 +526,20 @@ impl Sweep {
                 reason: format!("the setup has {} bar(s)", a.len()),
             });
         }
-        let offsets: Vec<f64> = (0..setup.rotor_count())
-            .map(|k| setup.phase_offset(k))
+        let offsets: Vec<f64> = (0..self.setup.rotor_count())
+            .map(|k| self.setup.phase_offset(k))
             .collect();
         Ok(config.combine(n, &a, &offsets))
     }
 
     /// The detector response to harmonic `n >= 1` of `config` at distance index `i`.
-    pub fn response(
-        &self,
-        setup: &Setup,
-        config: &Configuration,
-        i: usize,
-        n: usize,
-    ) -> Result<Response> {
-        let c = self.configuration_coefficient(setup, config, i, n)?;
-        Response::new(&setup.detector, setup.gravitational_constant, n, c)
+    pub fn response(&self, config: &Configuration, i: usize, n: usize) -> Result<Response> {
+        let c = self.configuration_coefficient(config, i, n)?;
+        Response::new(
+            &self.setup.detector,
+            self.setup.gravitational_constant,
+            n,
+            c,
+        )
     }
 }

@@ -40,7 +40,6 @@ mod grid {
     use crate::error::Error;
     use crate::numerics::{AxisRule, BarRule, DetectorRule, Resolution};
     use crate::setup::Setup;
-    use std::ops::ControlFlow;
 
     /// A cheap resolution: the grid's bookkeeping does not depend on the accuracy.
     fn coarse() -> Resolution {
@@ -67,9 +66,7 @@ mod grid {
     fn sweep(mode: &Mode, distances: &[f64]) -> (Setup, Sweep) {
         let setup = Setup::paper();
         let engine = Engine::with_mode(setup.clone(), coarse(), mode).unwrap();
-        let sweep = engine
-            .sweep(distances, |_, _| ControlFlow::Continue(()))
-            .unwrap();
+        let sweep = engine.sweep(distances).unwrap();
         (setup, sweep)
     }
 
@@ -81,21 +78,19 @@ mod grid {
         let (setup, sweep) = sweep(&mode, &distances);
         let configs = names(&["CW-CCW", "CCW-off", "CCW-CCW"]);
         let grid = SweepGrid::new(&setup, &coarse(), &configs, &[2, 4], &distances).unwrap();
-        let out = grid.responses(&sweep, &setup, &mode).unwrap();
+        let out = grid.responses(&sweep, &mode).unwrap();
         assert_eq!(out.shape, [3, 2, 3]);
         assert!(out.resonant);
         assert_eq!(out.responses.len(), 18);
         for (c, config) in grid.configurations.iter().enumerate() {
             for (h, &n) in grid.harmonics.iter().enumerate() {
                 for i in 0..distances.len() {
-                    let expected = sweep.response(&setup, config, i, n).unwrap();
+                    let expected = sweep.response(config, i, n).unwrap();
                     assert_eq!(out.responses[(c * 2 + h) * 3 + i], expected);
                 }
             }
             for i in 0..distances.len() {
-                let c0 = sweep
-                    .configuration_coefficient(&setup, config, i, 0)
-                    .unwrap();
+                let c0 = sweep.configuration_coefficient(config, i, 0).unwrap();
                 assert_eq!(out.static_force[c * 3 + i], c0.re);
             }
         }
@@ -111,7 +106,7 @@ mod grid {
         let mode = Mode::named("translation", &setup.detector).unwrap();
         let (setup, sweep) = sweep(&mode, &[0.32]);
         let grid = SweepGrid::new(&setup, &coarse(), &names(&["CCW-CCW"]), &[2], &[0.32]).unwrap();
-        let out = grid.responses(&sweep, &setup, &mode).unwrap();
+        let out = grid.responses(&sweep, &mode).unwrap();
         assert!(!out.resonant);
         let r = out.responses[0];
         // Translation: m* = M, not the bending mode's M/4.
@@ -157,7 +152,7 @@ mod grid {
         let mode = Mode::named("bending1", &setup.detector).unwrap();
         let (setup, sweep) = sweep(&mode, &[0.3]);
         let grid = SweepGrid::new(&setup, &res, &ok, &[2], &[0.31]).unwrap();
-        assert!(grid.responses(&sweep, &setup, &mode).is_err());
+        assert!(grid.responses(&sweep, &mode).is_err());
     }
 
     #[test]

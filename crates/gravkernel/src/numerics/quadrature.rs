@@ -64,8 +64,9 @@ fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {
 
 /// A composite Gauss-Legendre rule along one axis: `cells` equal cells with `order` points each.
 /// `order = 1` is the midpoint rule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct AxisRule {
     /// Number of equal cells.
     pub cells: usize,

@@ -12,8 +12,9 @@ pub use crate::limits::{
 
 /// How a bar is split into point masses: one composite Gauss-Legendre rule per axis.
 /// `order = 1` on every axis gives the paper's equal cells (99 x 2 x 2 = 396, App. B).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct BarRule {
     /// Along the bar's length.
     pub length: AxisRule,
@@ -32,8 +33,9 @@ impl BarRule {
 
 /// How cylinders are split into point masses: Gauss-Legendre in radius and height, equal
 /// steps in azimuth (the periodic trapezoidal rule, exponentially accurate in angle).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct BodyRule {
     /// Across the radius.
     pub radial: AxisRule,
@@ -54,21 +56,23 @@ impl Default for BodyRule {
 }
 
 /// Which detector model the modal force is integrated over (docs/design.md#detector-and-modes).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum DetectorModel {
     /// A line mass mu = M_d / L_d on the beam's axis (the paper's 1D model, Eq. 1).
-    #[serde(rename = "1d")]
+    #[cfg_attr(feature = "serde", serde(rename = "1d"))]
     Line,
     /// The beam's volume with Euler-Bernoulli kinematics (the paper's 3D model, App. B).
-    #[serde(rename = "3d")]
+    #[cfg_attr(feature = "serde", serde(rename = "3d"))]
     Volume,
 }
 
 /// How the detector is sampled: composite Gauss-Legendre along each axis. The width and height
 /// rules are ignored by the line model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct DetectorRule {
     /// Along the beam, x.
     pub length: AxisRule,
@@ -79,8 +83,9 @@ pub struct DetectorRule {
 }
 
 /// How bars are integrated (docs/design.md#transmitters).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum BarModel {
     /// Point masses at the nodes of the bar rule (the paper's method, App. B).
     #[default]
@@ -92,8 +97,9 @@ pub enum BarModel {
 }
 
 /// Everything that sets the numerical error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Resolution {
     /// How each bar is split into point masses.
     pub bar: BarRule,
@@ -106,10 +112,10 @@ pub struct Resolution {
     /// Use the half-turn symmetry of a symmetric bar: sample half a turn and repeat it.
     pub half_turn_symmetry: bool,
     /// Point masses, exact prism or thin rod for the bars (other bodies are point clouds).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub bar_model: BarModel,
     /// How discs and cylinders are split into point masses.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub body: BodyRule,
 }
 

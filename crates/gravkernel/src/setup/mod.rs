@@ -5,12 +5,15 @@
 
 pub mod conversion;
 pub mod experiment;
+#[cfg(feature = "serde")]
 pub mod schema;
 pub mod spec;
+#[cfg(feature = "serde")]
 pub mod toml_file;
 pub mod validation;
 
 pub use experiment::{Setup, G_CODATA_2018};
+#[cfg(feature = "serde")]
 pub use schema::setup_json_schema;
 pub use spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec};
 

@@ -37,6 +37,7 @@ mod experiment {
     }
 }
 
+#[cfg(feature = "serde")]
 mod setup_file {
     use crate::setup::*;
 
@@ -91,6 +92,7 @@ mod setup_file {
     }
 }
 
+#[cfg(feature = "serde")]
 mod schema {
     use crate::setup::*;
     use serde_json::Value;

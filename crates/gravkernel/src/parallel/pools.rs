@@ -1,11 +1,9 @@
-//! Thread pools by size: a small cache of recently used pools, per process.
+//! The cache of rayon pools by size (feature `parallel`).
 
 use crate::error::{Error, Result};
 use rayon::ThreadPool;
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
-
-pub use crate::limits::MAX_THREADS;
 
 /// Pools kept for reuse; the least recently used beyond this is dropped (its threads end).
 pub const CACHED_POOLS: usize = 4;
@@ -86,27 +84,8 @@ static POOLS: Mutex<Pools> = Mutex::new(Pools {
     pools: Vec::new(),
 });
 
-/// Runs `work` on a pool of `threads` threads (`None`: one per core). Results never depend on
-/// the thread count: work is split into independent tasks whose sums are each computed in a
-/// fixed order.
-///
-/// At most [`CACHED_POOLS`] pools (and [`CACHED_POOL_THREADS`] threads) are kept, so that
-/// calls with many different thread counts do not leave thousands of threads behind; a pool
-/// still in use when it is evicted lives until its call ends. An evicted pool's threads are
-/// joined by whoever drops its last reference (outside the cache's lock).
-///
-/// Pools are cached per process id: a child made by `fork` (e.g. multiprocessing's default
-/// start method on Linux) inherits the parent's pools without their threads, and would wait
-/// on them forever; it gets fresh pools instead. rayon's global pool is never used here for
-/// the same reason.
-pub fn with_threads<R: Send>(threads: Option<usize>, work: impl FnOnce() -> R + Send) -> Result<R> {
-    let n = match threads {
-        Some(n) => {
-            crate::error::check_count("threads", n, 1, MAX_THREADS)?;
-            n
-        }
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+/// Runs `work` on the cached pool of `n` threads (see [`super::with_threads`]).
+pub(super) fn install<R: Send>(n: usize, work: impl FnOnce() -> R + Send) -> Result<R> {
     let pool = pool_of(n)?;
     Ok(pool.install(work))
 }
@@ -167,4 +146,24 @@ pub fn cached_pool_sizes() -> Vec<usize> {
         return Vec::new();
     }
     cache.pools.iter().map(|(size, _)| *size).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pool_cache_stays_small_whatever_the_thread_counts() {
+        // Other tests share the cache and may run meanwhile: only bounds are checked.
+        for n in 1..=40 {
+            let used = crate::parallel::with_threads(Some(n), rayon::current_num_threads).unwrap();
+            assert_eq!(used, n);
+            let sizes = cached_pool_sizes();
+            assert!(sizes.len() <= CACHED_POOLS, "{sizes:?}");
+            assert!(
+                sizes.iter().sum::<usize>() <= CACHED_POOL_THREADS + 64,
+                "{sizes:?}"
+            );
+        }
+    }
 }
