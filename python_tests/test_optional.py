@@ -80,7 +80,8 @@ def test_extras_match_pyproject() -> None:
     tomllib = pytest.importorskip("tomllib")
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"][
         "optional-dependencies"]
-    distribution = {"matplotlib": "matplotlib", "dask": "dask", "distributed": "dask[distributed]"}
+    distribution = {"matplotlib": "matplotlib", "dask": "dask", "distributed": "dask[distributed]",
+                    "xarray": "xarray", "pandas": "pandas"}
     for extra, modules in EXTRAS.items():
         assert extra in extras, extra
         requirements = " ".join(extras[extra])

@@ -27,7 +27,7 @@ from ._gravpy import G_CODATA_2018, __version__
 from ._engine import interrupts as _interrupts  # noqa: F401  (Ctrl-C reaches running engine calls)
 
 if TYPE_CHECKING:
-    from ._engine.convergence import ConvergenceRow, convergence_study
+    from ._engine.convergence import ConvergenceRow, ConvergenceStudy, convergence_study
     from ._engine.body_field import body_field
     from ._engine.fields import field
     from ._engine.resolution import AxisRule, BodyRule, Resolution
@@ -50,6 +50,7 @@ if TYPE_CHECKING:
         PAPER_TABLE2,
         TABLE2_DISTANCES,
         SpectrumLine,
+        Table2,
         Table2Row,
         gravitational_wave_power,
         spectrum,
@@ -72,6 +73,7 @@ if TYPE_CHECKING:
 #: (and the CLI, which imports only what its command needs) does not pay for all of them.
 _LAZY: dict[str, str] = {
     "ConvergenceRow": "._engine.convergence",
+    "ConvergenceStudy": "._engine.convergence",
     "convergence_study": "._engine.convergence",
     "body_field": "._engine.body_field",
     "field": "._engine.fields",
@@ -117,6 +119,7 @@ _LAZY: dict[str, str] = {
     "PAPER_TABLE2": ".analysis.paper",
     "TABLE2_DISTANCES": ".analysis.paper",
     "SpectrumLine": ".analysis.paper",
+    "Table2": ".analysis.paper",
     "Table2Row": ".analysis.paper",
     "gravitational_wave_power": ".analysis.paper",
     "spectrum": ".analysis.paper",
@@ -178,6 +181,7 @@ __all__ = [
     "RotorSeries",
     "NumericalAccuracyWarning",
     "ConvergenceRow",
+    "ConvergenceStudy",
     "convergence_study",
     "PowerLawFit",
     "fit_power_law",
@@ -185,6 +189,7 @@ __all__ = [
     "PAPER_TABLE2",
     "TABLE2_DISTANCES",
     "Table2Row",
+    "Table2",
     "table2",
     "SpectrumLine",
     "spectrum",

@@ -1,7 +1,9 @@
 """Optional dependencies: import them, or fail in one line that names the extra to install.
 
-gravpy's core needs numpy, scipy and tqdm. Figures need matplotlib (the ``plot`` extra) and
-dask schedulers need dask.distributed (the ``distributed`` extra). Code that uses one of them
+gravpy's core needs numpy, scipy and tqdm. Figures need matplotlib (the ``plot`` extra), dask
+schedulers need dask.distributed (the ``distributed`` extra), and labelled results need xarray
+(``to_xarray()`` and NetCDF files, the ``xarray`` extra) or pandas (``to_dataframe()``, the
+``pandas`` extra). Code that uses one of them
 calls :func:`require` (to import it) or :func:`check` (to fail before any work starts, without
 paying for the import), and a missing package becomes a :class:`MissingDependencyError`, an
 :class:`ImportError` whose message is the install hint, e.g.
@@ -23,6 +25,8 @@ __all__ = ["EXTRAS", "MissingDependencyError", "check", "require"]
 EXTRAS: dict[str, tuple[str, ...]] = {
     "plot": ("matplotlib",),
     "distributed": ("dask", "distributed"),
+    "xarray": ("xarray", "pandas"),
+    "pandas": ("pandas",),
 }
 
 
@@ -35,10 +39,11 @@ class MissingDependencyError(ImportError):
         The extra of ``gravpy`` that installs it (``pip install "gravpy[extra]"``).
     """
 
-    def __init__(self, module: str, *, extra: str, what: str, package: Optional[str] = None) -> None:
+    def __init__(self, module: str, *, extra: str, what: str, package: Optional[str] = None,
+                 verb: str = "need") -> None:
         self.extra = extra
         super().__init__(
-            f'{what} need {package or module}: pip install "gravpy[{extra}]"', name=module
+            f'{what} {verb} {package or module}: pip install "gravpy[{extra}]"', name=module
         )
 
 
@@ -48,7 +53,8 @@ def _known(module: str, extra: str) -> None:
         raise ValueError(f"module {module!r} is not provided by a gravpy extra {extra!r}")
 
 
-def check(module: str, *, extra: str, what: str, package: Optional[str] = None) -> None:
+def check(module: str, *, extra: str, what: str, package: Optional[str] = None,
+          verb: str = "need") -> None:
     """Fail now if ``module`` cannot be found, without importing it.
 
     Parameters
@@ -61,6 +67,9 @@ def check(module: str, *, extra: str, what: str, package: Optional[str] = None) 
         What needs it, as the plural subject of the message, e.g. ``"figures"``.
     package : str, optional
         The package name to show, when it differs from ``module`` (e.g. ``"dask.distributed"``).
+    verb : str
+        ``"need"`` after a plural ``what``, ``"needs"`` after a singular one (``"NetCDF
+        output"``).
 
     Raises
     ------
@@ -73,10 +82,11 @@ def check(module: str, *, extra: str, what: str, package: Optional[str] = None) 
     except (ImportError, ValueError):  # a parent package is missing or half-imported
         found = False
     if not found:
-        raise MissingDependencyError(module, extra=extra, what=what, package=package)
+        raise MissingDependencyError(module, extra=extra, what=what, package=package, verb=verb)
 
 
-def require(module: str, *, extra: str, what: str, package: Optional[str] = None) -> ModuleType:
+def require(module: str, *, extra: str, what: str, package: Optional[str] = None,
+            verb: str = "need") -> ModuleType:
     """Import ``module``, or raise an ImportError that names the extra to install.
 
     Parameters
@@ -89,6 +99,8 @@ def require(module: str, *, extra: str, what: str, package: Optional[str] = None
         What needs it, as the plural subject of the message, e.g. ``"figures"``.
     package : str, optional
         The package name to show, when it differs from ``module``.
+    verb : str
+        ``"need"`` or ``"needs"``, as :func:`check`.
 
     Returns
     -------
@@ -112,4 +124,4 @@ def require(module: str, *, extra: str, what: str, package: Optional[str] = None
     try:
         return importlib.import_module(module)
     except ImportError as e:
-        raise MissingDependencyError(module, extra=extra, what=what, package=package) from e
+        raise MissingDependencyError(module, extra=extra, what=what, package=package, verb=verb) from e

@@ -5,7 +5,7 @@ below the measurement errors")."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import TYPE_CHECKING, Any, Iterable, List, Optional, Sequence
 
 import numpy as np
 
@@ -15,7 +15,11 @@ from .limits import max_harmonic
 from .setups import Setup, paper_setup
 from .sweep import sweep
 
-__all__ = ["ConvergenceRow", "convergence_study"]
+if TYPE_CHECKING:
+    import pandas
+    import xarray
+
+__all__ = ["ConvergenceRow", "ConvergenceStudy", "convergence_study"]
 
 
 @dataclass(frozen=True)
@@ -30,6 +34,84 @@ class ConvergenceRow:
     max_rel_change: float
 
 
+class ConvergenceStudy(List[ConvergenceRow]):
+    """The rows of :func:`convergence_study`, with what they were computed for.
+
+    A list of :class:`ConvergenceRow` (code that treats the study as a list keeps working)
+    that also converts as a whole: :meth:`to_xarray` and :meth:`to_dataframe`.
+
+    Parameters
+    ----------
+    rows : iterable of ConvergenceRow
+        One per change.
+    setup : Setup
+        The setup under study.
+    resolution : Resolution
+        The resolution under study (the base of every change).
+    d0 : sequence of float
+        Distances, m.
+    configs : sequence of str
+        Configurations.
+    harmonics : sequence of int
+        Harmonics n.
+
+    Attributes
+    ----------
+    setup, resolution, d0, configs, harmonics
+        As the parameters (``d0`` as a tuple of float, m).
+    """
+
+    def __init__(self, rows: Iterable[ConvergenceRow], *, setup: Setup, resolution: Resolution,
+                 d0: Sequence[float], configs: Sequence[str], harmonics: Sequence[int]) -> None:
+        super().__init__(rows)
+        self.setup = setup
+        self.resolution = resolution
+        self.d0 = tuple(float(d) for d in d0)
+        self.configs = tuple(configs)
+        self.harmonics = tuple(int(n) for n in harmonics)
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The study as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimension ``change`` (the coordinate names the resolution axis refined twofold,
+            ``"coarsened"`` or ``"prism"``), variable ``max_rel_change`` (relative, units
+            ``"1"``); attributes: ``gravpy_version``, ``setup`` and ``resolution`` (JSON),
+            ``d0_m``, ``configs`` (JSON) and ``harmonics``. Every variable has ``units`` and
+            ``long_name``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from .labelled import convergence_dataset
+
+        return convergence_dataset(self)
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The study as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per change, columns ``axis`` and ``max_rel_change`` (as ``gravpy
+            convergence --json``); ``DataFrame.attrs`` holds the provenance of
+            :meth:`to_xarray`.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from .labelled import convergence_dataset_attrs, dataframe
+
+        rows = [{"axis": r.axis, "max_rel_change": r.max_rel_change} for r in self]
+        return dataframe(rows, convergence_dataset_attrs(self))
+
+
 @checked
 def convergence_study(
     setup: Optional[Setup] = None,
@@ -39,7 +121,7 @@ def convergence_study(
     configs: Optional[Sequence[str]] = None,
     harmonics: Sequence[int] = (2, 4),
     threads: Optional[int] = None,
-) -> list[ConvergenceRow]:
+) -> ConvergenceStudy:
     """Refine each resolution axis twofold, one at a time, and report how much Gamma moves.
 
     Also reports the change when every axis is halved (the error estimate of
@@ -62,8 +144,9 @@ def convergence_study(
 
     Returns
     -------
-    list of ConvergenceRow
-        One per change: the largest relative change of Gamma over the grid.
+    ConvergenceStudy
+        A list of :class:`ConvergenceRow`, one per change: the largest relative change of
+        Gamma over the grid; ``to_xarray()`` and ``to_dataframe()`` convert it as a whole.
     """
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
@@ -94,4 +177,6 @@ def convergence_study(
     for name, r in variants:
         change = float(np.max(np.abs(gamma(r) - base)[driven] / np.abs(base)[driven]))
         rows.append(ConvergenceRow(name, change))
-    return rows
+    return ConvergenceStudy(rows, setup=s, resolution=res, d0=list(d0),
+                            configs=list(configs) if configs is not None else s.configuration_names(),
+                            harmonics=list(harmonics))

@@ -7,7 +7,7 @@ import dataclasses
 import numbers
 import warnings
 from dataclasses import dataclass
-from typing import Any, Iterable, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -29,6 +29,10 @@ from ..errors import GravpyError
 from .executors import ExecutorLike, check_executor, chunked, map_chunks
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = ["SweepResult", "sweep", "chunked_sweep", "NumericalAccuracyWarning"]
 
@@ -150,6 +154,67 @@ class SweepResult:
                         row["gamma_error"] = float(self.gamma_error[i, j, k])
                     rows.append(row)
         return rows
+
+    def to_xarray(self, *, split_complex: bool = False) -> "xarray.Dataset":
+        """The result as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Complex phasors stay complex (``coefficient``, ``gamma``, ``velocity``,
+        ``bar_coefficients``): they are what Eq. 2 and superposition compute with, and
+        ``abs()`` / ``numpy.angle`` give amplitude and phase; ``force_amplitude`` and
+        ``force_phase`` are there as real variables too. NetCDF has no complex type:
+        ``split_complex=True`` gives each complex variable ``x`` as ``x_real`` and ``x_imag``
+        instead, and ``to_xarray(split_complex=True).to_netcdf(path, engine="scipy")`` writes
+        it (what ``gravpy force --out result.nc`` does).
+
+        Parameters
+        ----------
+        split_complex : bool
+            Real and imaginary parts as separate float variables (for NetCDF).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``config`` (names), ``harmonic`` (n), ``d0`` (m), and for
+            ``bar_coefficients`` also ``rotor`` and ``rotor_harmonic`` (0 to angles/2).
+            Variables: ``coefficient`` (N), ``gamma`` (kg m-2), ``force_amplitude`` (N),
+            ``force_phase`` (rad), ``static_force`` (N, over config and d0),
+            ``bar_coefficients`` (N, over d0, rotor and rotor_harmonic), and where the result
+            has them ``velocity`` (m s-1), ``displacement_amplitude`` (m), ``power`` (W),
+            ``gamma_error`` and ``gamma_roundoff`` (kg m-2); each with ``units`` and
+            ``long_name`` attributes. Dataset attributes: ``gravpy_version``, ``setup`` and
+            ``resolution`` (JSON strings, as the ``meta`` of ``--json``) and ``detector_mode``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        ds = labelled.sweep_dataset(self)
+        return labelled.split_complex(ds) if split_complex else ds
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The result as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per (configuration, harmonic, distance), the columns of :meth:`records`
+            (those of ``gravpy force --out FILE.csv``: ``config``, ``harmonic``, ``d0`` in m,
+            ``force_amplitude`` in N, ``force_phase_deg``, ``gamma_abs`` in kg/m^2,
+            ``gamma_phase_deg``, ...); ``DataFrame.attrs`` holds the provenance of
+            :meth:`to_xarray`.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.dataframe(self.records(), labelled.provenance_attrs(
+            self.setup, self.resolution, detector_mode=self.mode))
 
 
 def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Literal, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -39,6 +39,10 @@ from .sdof import SdofFit, SweepData, fit_sdof, synthetic_sweep
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
 from .uncertainty import UncertaintyResult, two_bar_configurations
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = [
     "Measurement",
@@ -286,6 +290,10 @@ class GEstimate:
     relative_spread : float
         Standard deviation of the single values relative to the mean.
     values : tuple of GValue
+    reference : float
+        The G the deviation is reported against (CODATA 2018), m^3 kg^-1 s^-2.
+    setup, resolution : Setup and Resolution, or None
+        What the model Gamma was computed with (``None`` in estimates built by hand).
     """
 
     g: float
@@ -297,6 +305,8 @@ class GEstimate:
     relative_spread: float
     values: tuple[GValue, ...]
     reference: float = 6.67430e-11
+    setup: Optional[Setup] = None
+    resolution: Optional[Resolution] = None
 
     @property
     def band(self) -> tuple[float, float]:
@@ -322,6 +332,48 @@ class GEstimate:
             "n": len(self.values),
             "measurements": [v.to_dict() for v in self.values],
         }
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The estimate as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimension ``measurement`` with coordinates ``label``, ``config``, ``harmonic``
+            and ``d0`` (m); per measurement ``g_single`` (m3 kg-1 s-2), the phase difference,
+            the model Gamma as amplitude and phase, the exponent, the relative uncertainties
+            and the fitted ``amplitude``, ``q`` and ``f0_hz``; scalars ``g``, ``g_su_*``,
+            ``k``, ``band_low``, ``band_high``, ... (the keys of :meth:`to_dict`). Each with
+            ``units`` and ``long_name``; attributes ``gravpy_version``, ``setup`` and
+            ``resolution`` (JSON) and ``reference_g``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        return labelled.estimate_dataset(self)
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The single values as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per measurement, the columns of ``gravpy estimate-g --out FILE.csv``
+            (``g`` there is the measurement's own G); ``DataFrame.attrs`` holds the provenance
+            and the combined values (``g``, ``g_su``, ``band_low``, ...).
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.estimate_dataframe(self)
 
 
 def _gamma_su_lookup(
@@ -453,6 +505,7 @@ def estimate_g(
     return GEstimate(
         g=mean, statistical=stat, systematic=systematic, combined=math.hypot(stat, systematic),
         k=k, chi2_reduced=chi2, relative_spread=spread, values=tuple(values),
+        setup=s, resolution=model.resolution,
     )
 
 

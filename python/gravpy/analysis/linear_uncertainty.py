@@ -13,7 +13,7 @@ uncertainty is large (``python_tests/test_uncertainty.py`` compares them).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
 
 import numpy as np
 
@@ -22,6 +22,10 @@ from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from .._engine.sweep import sweep
 from .uncertainty import UncertainInput, checked_request, perturbed_setup
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = ["LinearUncertaintyResult", "linear_uncertainty"]
 
@@ -50,6 +54,8 @@ class LinearUncertaintyResult:
         Combined SU of |Gamma| relative to it, and of the phase in degrees.
     evaluations : int
         Model evaluations (sweeps) used.
+    setup : Setup or None
+        The nominal setup (``None`` in results built by hand).
     """
 
     configs: tuple[str, ...]
@@ -66,6 +72,7 @@ class LinearUncertaintyResult:
     gamma_rel_su: FloatArray
     phase_su_deg: FloatArray
     evaluations: int
+    setup: Optional[Setup] = None
 
     def group_contributions(self, quantity: str = "abs") -> dict[str, FloatArray]:
         """Contributions combined in quadrature per Table 1 group (``"abs"`` or ``"phase"``)."""
@@ -146,6 +153,56 @@ class LinearUncertaintyResult:
                     })
         return rows
 
+    def to_xarray(self, *, split_complex: bool = False) -> "xarray.Dataset":
+        """The linear (GUM) result as a labelled ``xarray.Dataset`` (needs the ``xarray``
+        extra).
+
+        ``nominal`` Gamma stays complex (kg m-2); sensitivities, contributions and the
+        combined uncertainties are real, in amplitude and phase as the paper states them.
+
+        Parameters
+        ----------
+        split_complex : bool
+            Each complex variable ``x`` as float ``x_real`` and ``x_imag`` instead (NetCDF has
+            no complex type): ``to_xarray(split_complex=True).to_netcdf(path, engine="scipy")``.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``config``, ``harmonic``, ``d0`` (m) and ``input`` (with coordinates
+            ``input_group``, ``input_units``, ``input_standard_uncertainty``); every field of
+            the result, each with ``units`` and ``long_name`` (a sensitivity is per unit of
+            its input, ``input_units``); attributes ``gravpy_version``, ``setup`` and
+            ``resolution`` (JSON), ``method``, ``step`` and ``evaluations``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        ds = labelled.linear_uncertainty_dataset(self)
+        return labelled.split_complex(ds) if split_complex else ds
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The result as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra): one row
+        per (configuration, harmonic, distance) with the columns of :meth:`records`, the
+        provenance in ``DataFrame.attrs``.
+
+        Returns
+        -------
+        pandas.DataFrame
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.dataframe(self.records(), labelled.linear_uncertainty_attrs(self))
+
 
 def linear_uncertainty(
     setup: Optional[Setup] = None,
@@ -218,4 +275,5 @@ def linear_uncertainty(
         gamma_rel_su=np.sqrt(np.sum(abs_contribution**2, axis=0)),
         phase_su_deg=np.sqrt(np.sum(phase_contribution**2, axis=0)),
         evaluations=evaluations,
+        setup=s,
     )

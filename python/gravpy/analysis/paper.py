@@ -4,7 +4,7 @@ comparison of App. C."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import TYPE_CHECKING, Iterable, List, Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -17,10 +17,15 @@ from .._engine.resolution import Resolution
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
 
+if TYPE_CHECKING:
+    import pandas
+    import xarray
+
 __all__ = [
     "TABLE2_DISTANCES",
     "PAPER_TABLE2",
     "Table2Row",
+    "Table2",
     "table2",
     "SpectrumLine",
     "spectrum",
@@ -52,6 +57,82 @@ class Table2Row:
     r2: float
 
 
+class Table2(List[Table2Row]):
+    """The rows of :func:`table2`, with what they were fitted from.
+
+    A list of :class:`Table2Row` (code that treats the table as a list keeps working) that
+    also converts as a whole: :meth:`to_xarray` and :meth:`to_dataframe`.
+
+    Parameters
+    ----------
+    rows : iterable of Table2Row
+        One per (configuration, harmonic).
+    setup : Setup
+        The setup.
+    resolution : Resolution
+        The resolution of the sweep.
+    d0 : array_like
+        Distances of the fit, m.
+    method : {"nonlinear", "loglog"}
+        The fit.
+
+    Attributes
+    ----------
+    setup, resolution, method
+        As the parameters.
+    d0 : ndarray
+        Distances of the fit, m.
+    """
+
+    def __init__(self, rows: Iterable[Table2Row], *, setup: Setup, resolution: Resolution,
+                 d0: npt.ArrayLike, method: FitMethod) -> None:
+        super().__init__(rows)
+        self.setup = setup
+        self.resolution = resolution
+        self.d0 = np.array(d0, dtype=np.float64)
+        self.method = method
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The table as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``config`` and ``harmonic`` (and ``d0``, m: the distances of the fit);
+            variables ``exponent`` (a), ``gamma`` (the prefactor, kg m^(a-2)), ``r2`` and
+            ``paper_exponent`` (the paper's a, NaN where it has none), each with ``units`` and
+            ``long_name``; attributes ``gravpy_version``, ``setup`` and ``resolution`` (JSON)
+            and ``fit_method``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        return labelled.table2_dataset(self, PAPER_TABLE2)
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The table as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per (configuration, harmonic): ``config``, ``harmonic``, ``exponent``,
+            ``gamma`` and ``r2`` (the rows of ``gravpy table2 --out FILE.csv``); the
+            provenance of :meth:`to_xarray` in ``DataFrame.attrs``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.table2_dataframe(self)
+
+
 @checked
 def table2(
     setup: Optional[Setup] = None,
@@ -64,7 +145,7 @@ def table2(
     threads: Optional[int] = None,
     progress: bool = False,
     force: bool = False,
-) -> list[Table2Row]:
+) -> Table2:
     """Power-law fits of |Gamma| over d0 for every configuration and harmonic (Table 2).
 
     Each bar is computed once per distance; all configurations come from superposition.
@@ -92,8 +173,9 @@ def table2(
 
     Returns
     -------
-    list of Table2Row
-        One per (configuration, harmonic), configurations first.
+    Table2
+        A list of :class:`Table2Row`, one per (configuration, harmonic), configurations
+        first; ``to_xarray()`` and ``to_dataframe()`` convert it as a whole.
     """
     distances = TABLE2_DISTANCES if d0 is None else np.asarray(d0, dtype=float)
     result = sweep(
@@ -111,7 +193,7 @@ def table2(
         for j, n in enumerate(result.harmonics.tolist()):
             fit = fit_power_law(result.d0, np.abs(result.gamma[i, j]), method=method)
             rows.append(Table2Row(config, n, fit.exponent, fit.gamma, fit.r2))
-    return rows
+    return Table2(rows, setup=result.setup, resolution=result.resolution, d0=result.d0, method=method)
 
 
 @dataclass(frozen=True)

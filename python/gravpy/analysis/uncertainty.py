@@ -36,10 +36,8 @@ model explains.
 
 from __future__ import annotations
 
-import copy
-import re
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
 
 import numpy as np
 
@@ -49,6 +47,12 @@ from .._engine.executors import ExecutorLike, chunked, map_chunks
 from .._engine.resolution import AxisRule, Resolution
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
+from .perturbation import locate_input, perturbed_setup
+from .sobol import linear_shares, sobol_deviates
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = [
     "UncertainInput",
@@ -80,15 +84,6 @@ CENTRE_SU = 0.20e-3
 ECCENTRICITY_SU = 1e-6
 ANGLE_DIFFERENCE_SU_DEG = 0.10
 MISALIGNMENT_SU_DEG = 0.03
-
-_DETECTOR_FIELDS = ("length", "width", "height", "mass")
-_BAR_FIELDS = (
-    "length", "width", "height", "mass", "x", "z",
-    "phase_offset_deg", "eccentricity_x", "eccentricity_y",
-)
-_TOP_FIELDS = ("misalignment_deg",)
-_NAME = re.compile(r"^(?:detector\.(\w+)|bars\[(\d+)\]\.(\w+)|(\w+))$")
-
 
 @dataclass(frozen=True)
 class UncertainInput:
@@ -162,45 +157,6 @@ def qmc_resolution() -> Resolution:
     )
 
 
-def _locate(name: str, n_bars: int) -> tuple[Optional[int], str, str]:
-    """(bar index or None, part, field) of an input name; ValueError when it is not a
-    perturbable setup field."""
-    m = _NAME.match(name)
-    if m is None:
-        raise ValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
-                         f"'bars[<i>].<field>' or {list(_TOP_FIELDS)}")
-    det, bar, bar_field, top = m.groups()
-    if det is not None:
-        if det not in _DETECTOR_FIELDS:
-            raise ValueError(f"input {name!r}: detector field must be one of {list(_DETECTOR_FIELDS)} "
-                             "(resonance frequency, stiffness and Q are measured and kept fixed)")
-        return None, "detector", det
-    if bar is not None:
-        i = int(bar)
-        if i >= n_bars:
-            raise ValueError(f"input {name!r}: bar index must be from 0 to {n_bars - 1}")
-        if bar_field not in _BAR_FIELDS:
-            raise ValueError(f"input {name!r}: bar field must be one of {list(_BAR_FIELDS)}")
-        return i, "bars", bar_field
-    if top not in _TOP_FIELDS:
-        raise ValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
-                         f"'bars[<i>].<field>' or {list(_TOP_FIELDS)}")
-    return None, "", top
-
-
-def perturbed_setup(
-    setup: dict[str, Any], names: Sequence[str], deltas: Sequence[float]
-) -> dict[str, Any]:
-    """A copy of a setup in dict form with ``deltas`` added to the fields ``names``."""
-    out = copy.deepcopy(setup)
-    n_bars = len(out["bars"])
-    for name, delta in zip(names, deltas):
-        bar, part, field = _locate(name, n_bars)
-        target = out["bars"][bar] if bar is not None else (out[part] if part else out)
-        target[field] = float(target.get(field, 0.0)) + float(delta)
-    return out
-
-
 @dataclass(frozen=True)
 class _QmcTask:
     """One chunk of QMC samples, in plain (picklable) form."""
@@ -267,6 +223,8 @@ class UncertaintyResult:
         regression coefficients).
     abs_linear_r2, phase_linear_r2 : ndarray
         Fraction of the variance the linear model explains (the shares add up to it).
+    setup : Setup or None
+        The nominal setup (``None`` in results built by hand).
     """
 
     configs: tuple[str, ...]
@@ -287,6 +245,7 @@ class UncertaintyResult:
     phase_shares: FloatArray
     abs_linear_r2: FloatArray
     phase_linear_r2: FloatArray
+    setup: Optional[Setup] = None
 
     def index(self, config: str, harmonic: int) -> tuple[int, int]:
         """Axis-0 and axis-1 indices of ``config`` and ``harmonic`` in the grid.
@@ -387,34 +346,46 @@ class UncertaintyResult:
                     )
         return rows
 
+    def to_xarray(self, *, split_complex: bool = False) -> "xarray.Dataset":
+        """The QMC result as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra):
+        Gamma complex (kg m-2), its uncertainty in amplitude (relative) and phase (degrees).
 
-def _sobol_deviates(dimensions: int, samples: int, seed: int) -> FloatArray:
-    """Scrambled Sobol points mapped to standard normal deviates (sample, dimension)."""
-    from scipy.stats import norm, qmc
+        Parameters
+        ----------
+        split_complex : bool
+            Each complex ``x`` as float ``x_real`` and ``x_imag`` instead, for NetCDF.
 
-    try:
-        engine = qmc.Sobol(d=dimensions, scramble=True, rng=np.random.default_rng(seed))
-    except TypeError:  # scipy < 1.15 calls it seed
-        engine = qmc.Sobol(d=dimensions, scramble=True, seed=np.random.default_rng(seed))
-    u = engine.random_base2(int(np.log2(samples)))
-    # Scrambled points are never exactly 0 or 1; clip anyway so ppf stays finite.
-    tiny = np.finfo(np.float64).eps
-    return np.asarray(norm.ppf(np.clip(u, tiny, 1.0 - tiny)), dtype=np.float64)
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``config``, ``harmonic``, ``d0`` (m), ``input`` (coordinates
+            ``input_group``, ``input_units``, ``input_standard_uncertainty``) and ``sample``;
+            every field with ``units`` and ``long_name``; the provenance (``setup`` and
+            ``resolution`` as JSON, ``samples``, ``seed``, ...) in the attributes.
 
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            With the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
 
-def _linear_shares(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """First-order shares by linear regression of y (sample, outputs) on x (sample, inputs):
-    beta_i^2 var(x_i) / var(y), and the regression's R^2."""
-    xc = x - x.mean(axis=0)
-    yc = y - y.mean(axis=0)
-    beta, *_ = np.linalg.lstsq(xc, yc, rcond=None)
-    var_y = np.var(yc, axis=0)
-    safe = np.where(var_y > 0, var_y, 1.0)
-    shares = beta**2 * np.var(xc, axis=0)[:, None] / safe
-    residual = np.var(yc - xc @ beta, axis=0)
-    r2 = np.where(var_y > 0, 1.0 - residual / safe, 1.0)
-    shares = np.where(var_y > 0, shares, 0.0)
-    return np.asarray(shares), np.asarray(r2)
+        ds = labelled.uncertainty_dataset(self)
+        return labelled.split_complex(ds) if split_complex else ds
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The result as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra, else a
+        ``MissingDependencyError`` with its install hint).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The rows of :meth:`records` (``gravpy uncertainty --out FILE.csv``), the
+            provenance of :meth:`to_xarray` in ``DataFrame.attrs``.
+        """
+        from . import labelled
+
+        return labelled.dataframe(self.records(), labelled.uncertainty_attrs(self))
 
 
 def checked_request(
@@ -445,7 +416,7 @@ def checked_request(
     if not inp:
         raise ValueError("inputs must not be empty")
     for i in inp:
-        _locate(i.name, len(s.bars))
+        locate_input(i.name, len(s.bars))
         if not (np.isfinite(i.standard_uncertainty) and i.standard_uncertainty >= 0):
             raise ValueError(
                 f"input {i.name!r}: standard_uncertainty = {i.standard_uncertainty!r} is not "
@@ -516,7 +487,7 @@ def model_uncertainty(
         raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
     s, r, distances, names, inp = checked_request(setup, d0, configs, inputs, resolution, threads)
     samples = int(samples)
-    z = _sobol_deviates(len(inp), samples, int(seed))
+    z = sobol_deviates(len(inp), samples, int(seed))
     su = np.array([i.standard_uncertainty for i in inp], dtype=np.float64)
     deltas = z * su
     worker_threads = threads if (threads is not None or executor is None) else 1
@@ -556,8 +527,8 @@ def model_uncertainty(
     phase_shares = np.zeros_like(abs_shares)
     abs_r2 = phase_r2 = np.ones(absolute[0].size)
     if np.any(active):
-        abs_shares[active], abs_r2 = _linear_shares(z[:, active], absolute.reshape(samples, -1))
-        phase_shares[active], phase_r2 = _linear_shares(z[:, active], dphi.reshape(samples, -1))
+        abs_shares[active], abs_r2 = linear_shares(z[:, active], absolute.reshape(samples, -1))
+        phase_shares[active], phase_r2 = linear_shares(z[:, active], dphi.reshape(samples, -1))
     return UncertaintyResult(
         configs=tuple(names),
         harmonics=np.asarray([int(n) for n in harmonics], dtype=np.int64),
@@ -577,4 +548,5 @@ def model_uncertainty(
         phase_shares=phase_shares.reshape((len(inp),) + grid),
         abs_linear_r2=abs_r2.reshape(grid),
         phase_linear_r2=phase_r2.reshape(grid),
+        setup=s,
     )
