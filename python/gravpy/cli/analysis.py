@@ -23,6 +23,7 @@ from ..analysis.sdof import MIN_R2, fit_sdof
 from ..analysis.uncertainty import MEASURED_D0, model_uncertainty, qmc_resolution
 from ..io.measurements import read_measurements_csv
 from ..io.sweeps import read_sweep_csv
+from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 from ..analysis.estimate import COVERAGE_K
 from ..analysis.sdof import MIN_R2
 
@@ -43,7 +44,8 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "propagates the same inputs to first order (GUM): sensitivity coefficients by central "
         "differences, 2 model runs per input, and prints the per-input contribution table.",
     )
-    u.set_defaults(run=_run_uncertainty, check_dependencies=_needs_dask)
+    u.set_defaults(run=_run_uncertainty, check_dependencies=_needs_dask,
+                   out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     u.add_argument("--method", choices=["qmc", "linear"], default="qmc",
                    help="qmc: Sobol quasi-Monte Carlo; linear: first-order GUM propagation (default: %(default)s)")
     u.add_argument("--samples", type=int, default=2048, metavar="N", help="Sobol points, a power of two (default: %(default)s)")
@@ -95,7 +97,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "harmonic, d0, amplitude, phase_deg, q, f0_hz, amplitude_su, q_su, f0_hz_su "
         "[, phase_deg_su, d0_su, amplitude_q_corr, label].",
     )
-    e.set_defaults(run=_run_estimate_g)
+    e.set_defaults(run=_run_estimate_g, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     e.add_argument("file", metavar="FILE", help="measurement CSV")
     e.add_argument("--interpolation", choices=["local", "global", "exact"], default="local",
                    help="Gamma at each d0: local power law between grid points, the paper's single power-law fit, or exact (default: %(default)s)")
@@ -144,6 +146,7 @@ def _run_uncertainty(args: argparse.Namespace, setup: Setup, res: Resolution, pr
             samples=args.samples, seed=args.seed, resolution=resolution, executor=executor,
             chunk_size=args.chunk_size, threads=args.threads, progress=progress,
         )
+    args.labelled_result = result  # --out FILE.nc
     rows = result.records()
     top_abs, top_phase = result.maximum("abs"), result.maximum("phase")
     out: dict[str, Any] = {
@@ -188,6 +191,7 @@ def _run_linear_uncertainty(args: argparse.Namespace, setup: Setup, resolution: 
 
     result = linear_uncertainty(setup, d0, configs=args.config, harmonics=args.harmonic or [2, 4],
                                 resolution=resolution, threads=args.threads)
+    args.labelled_result = result  # --out FILE.nc
     rows = result.records()
     top_abs, top_phase = result.maximum("abs"), result.maximum("phase")
     tables = {q: result.contribution_table(top["config"], top["harmonic"], top["d0"])
@@ -286,6 +290,7 @@ def _run_estimate_g(args: argparse.Namespace, setup: Setup, res: Resolution, pro
         measurements, setup, interpolation=args.interpolation, resolution=res,
         gamma_rel_su=args.gamma_su, k=args.k, threads=args.threads, progress=progress,
     )
+    args.labelled_result = est  # --out FILE.nc
     out = est.to_dict()
     out["file"] = args.file
     if not args.json:

@@ -20,8 +20,9 @@ from .._engine.limits import MAX_D0_COUNT, forcing
 from .._engine.resolution import AxisRule, Resolution
 from .._engine.setups import Setup, paper_setup
 from .._gravpy import __version__
+from .._optional import check
 from ..io.files import same_file_as
-from ..io.results import RESULT_FORMATS, json_safe, provenance, write_results
+from ..io.results import NETCDF_FORMATS, RESULT_FORMATS, json_safe, provenance, write_netcdf, write_results
 from ..io.setup_file import load_setup
 from . import analysis, convergence, dynamics, forces, plots, setups
 from .output import configure_streams, one_line
@@ -40,8 +41,10 @@ __all__ = ["main", "build_parser"]
 #: ``args.json`` is false) and returns what ``--json`` writes. ``--out FILE.json`` writes the
 #: same to a file and ``--out FILE.csv`` its first table (see :func:`gravpy.io.write_results`); a
 #: command that writes other files itself (an image, a TOML file) lists the suffixes it
-#: accepts with ``set_defaults(out_formats=(...))``. They are registered in this order, which
-#: is the order of ``gravpy --help``.
+#: accepts with ``set_defaults(out_formats=(...))``. A command whose result converts to an
+#: ``xarray.Dataset`` also accepts ``--out FILE.nc`` (``out_formats=LABELLED_FORMATS``) and
+#: stores that result as ``args.labelled_result``, which is written as NetCDF. They are
+#: registered in this order, which is the order of ``gravpy --help``.
 _COMMAND_MODULES = (forces, analysis, convergence, dynamics, plots, setups)
 
 
@@ -59,8 +62,10 @@ def _common_options() -> _Parser:
     common.add_argument("--json", action="store_true", help="machine-readable output on stdout")
     common.add_argument(
         "--out", metavar="FILE",
-        help="also write the results to FILE: .json (what --json prints) or .csv (the table, "
-        "with a commented header recording the gravpy version, command, setup and resolution)",
+        help="also write the results to FILE: .json (what --json prints), .csv (the table, "
+        "with a commented header recording the gravpy version, command, setup and resolution) "
+        "or, for force, table2, convergence, uncertainty and estimate-g, .nc (NetCDF of the "
+        "labelled result with the same record; needs xarray)",
     )
     res = common.add_argument_group("resolution")
     res.add_argument(
@@ -140,6 +145,8 @@ def _check_out(args: argparse.Namespace) -> None:
         raise ValueError(f"--out {args.out}: the directory {str(p.parent)!r} does not exist")
     if p.is_dir():
         raise ValueError(f"--out {args.out}: is a folder, not a file")
+    if p.suffix.lower() in NETCDF_FORMATS:
+        check("xarray", extra="xarray", what="NetCDF output", verb="needs")
     # Every file the command reads (a setup, a sweep or measurement CSV, ...) is an option or
     # argument naming an existing file; writing over one would destroy the user's data.
     inputs = [v for k, vs in vars(args).items() if k != "out"
@@ -221,11 +228,12 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
             json.dump(json_safe(out), sys.stdout, indent=2, allow_nan=False)
             sys.stdout.write("\n")
             sys.stdout.flush()
-        if getattr(args, "out", None) and Path(args.out).suffix.lower() in RESULT_FORMATS:
-            command = "gravpy " + " ".join(
-                shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv)
-            )
+        suffix = Path(args.out).suffix.lower() if getattr(args, "out", None) else ""
+        command = "gravpy " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+        if suffix in RESULT_FORMATS:
             write_results(args.out, out, {**provenance(setup, res), "command": command})
+        elif suffix in NETCDF_FORMATS:
+            write_netcdf(args.out, args.labelled_result.to_xarray(), command=command)
     except KeyboardInterrupt:
         print(INTERRUPTED, file=sys.stderr)
         return INTERRUPTED_STATUS

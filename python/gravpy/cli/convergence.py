@@ -8,6 +8,7 @@ from typing import Any
 from .values import AppendDistance
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
+from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 
 
 def register(sub: Any, common: argparse.ArgumentParser) -> None:
@@ -20,7 +21,7 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
                    help="harmonic (repeatable; default: 2 and 4)")
     p.add_argument("--config", action="append", metavar="NAME",
                    help="configuration (repeatable; default: all)")
-    p.set_defaults(run=_run)
+    p.set_defaults(run=_run, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
 
 
 def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
@@ -28,6 +29,7 @@ def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool
 
     rows = convergence_study(setup, args.d0 or (0.3, 0.6), resolution=res, configs=args.config,
                              harmonics=args.harmonic or (2, 4), threads=args.threads)
+    args.labelled_result = rows  # --out FILE.nc
     if not args.json:
         print(f"Largest relative change of Gamma (d0 = {args.d0 or [0.3, 0.6]} m)")
         print(f"{'change':<18} {'max |dGamma|/|Gamma|':>22}")

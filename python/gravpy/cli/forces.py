@@ -14,6 +14,7 @@ from .._engine.limits import MAX_D0_COUNT
 from .._engine.setups import Setup
 from .._engine.sweep import sweep
 from ..analysis.paper import PAPER_TABLE2, spectrum, table2
+from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 
 __all__ = ["register"]
 
@@ -21,14 +22,14 @@ __all__ = ["register"]
 def register(sub: Any, common: argparse.ArgumentParser) -> None:
     """Add the ``table2``, ``force`` and ``spectrum`` commands."""
     t2 = sub.add_parser("table2", parents=[common], help="the paper's Table 2: power-law exponents of |Gamma| over d0")
-    t2.set_defaults(run=_run_table2)
+    t2.set_defaults(run=_run_table2, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     t2.add_argument("--d0-min", type=float, default=0.300, metavar="M", help="smallest d0, m (default: %(default)s)")
     t2.add_argument("--d0-max", type=float, default=0.600, metavar="M", help="largest d0, m (default: %(default)s)")
     t2.add_argument("--d0-count", type=int, default=31, metavar="N", help="distances (default: %(default)s)")
     t2.add_argument("--method", choices=["nonlinear", "loglog"], default="nonlinear", help="fit (default: %(default)s, as the paper's MATLAB power1)")
 
     force = sub.add_parser("force", parents=[common], help="modal force, Gamma, velocity, displacement and power at d0")
-    force.set_defaults(run=_run_force)
+    force.set_defaults(run=_run_force, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     force.add_argument("--d0", type=float, required=True, action=AppendDistance, metavar="M", help="distance, m (repeatable)")
     force.add_argument("--harmonic", type=int, action="append", metavar="N", help="harmonic n (repeatable; default: 2 and 4)")
     force.add_argument("--config", action="append", metavar="NAME", help="configuration, e.g. CW-CCW (repeatable; default: all)")
@@ -52,6 +53,7 @@ def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progres
         )
     d0 = np.round(np.linspace(args.d0_min, args.d0_max, args.d0_count), 12)
     rows = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads, progress=progress)
+    args.labelled_result = rows  # --out FILE.nc
     out = {
         "method": args.method,
         "d0": d0.tolist(),
@@ -84,6 +86,7 @@ def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress
         mode=args.mode,
         error_estimate=args.error_estimate,
     )
+    args.labelled_result = result  # --out FILE.nc
     records = result.records()
     if not args.json:
         extra = [k for k in ("velocity_amplitude", "displacement_amplitude", "power")

@@ -1,6 +1,7 @@
-"""A command's results as files, with their provenance: JSON (everything) or CSV (its table,
+"""A command's results as files, with their provenance: JSON (everything), CSV (its table,
 after ``#`` comment lines recording the gravpy version, the command, the setup and the
-resolution), chosen by the suffix of ``--out``."""
+resolution) or NetCDF (its labelled result, :func:`write_netcdf`), chosen by the suffix of
+``--out``."""
 
 from __future__ import annotations
 
@@ -16,13 +17,25 @@ import numpy as np
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from .._gravpy import __version__
-from .files import write_text
+from .files import atomic_path, write_text
+from .._engine.labelled import split_complex
 from ..errors import InvalidValueError
 
-__all__ = ["RESULT_FORMATS", "TABLE_KEYS", "json_safe", "provenance", "write_results"]
+__all__ = [
+    "NETCDF_FORMATS",
+    "RESULT_FORMATS",
+    "TABLE_KEYS",
+    "json_safe",
+    "provenance",
+    "write_netcdf",
+    "write_results",
+]
 
 #: What ``--out`` writes unless a command writes the file itself.
 RESULT_FORMATS = (".json", ".csv")
+#: What ``--out`` also writes for a command whose result converts to an ``xarray.Dataset``
+#: (``force``, ``table2``, ``convergence``, ``uncertainty``, ``estimate-g``).
+NETCDF_FORMATS = (".nc",)
 #: Keys holding a command's table, in the order ``--out FILE.csv`` looks for one.
 TABLE_KEYS = ("rows", "results", "measurements", "values")
 
@@ -141,3 +154,32 @@ def write_results(path: str, out: dict[str, Any], meta: dict[str, Any]) -> None:
     for r in rows:
         w.writerow([_cell(r.get(c)) for c in columns])
     write_text(path, text.getvalue(), newline="")
+
+
+def write_netcdf(path: str, dataset: Any, *, command: Optional[str] = None) -> None:
+    """Write a labelled result to a NetCDF file, atomically (as every file gravpy writes).
+
+    NetCDF3 through xarray's ``scipy`` engine, so that no netCDF4 library is needed; complex
+    variables are split into ``_real`` and ``_imag`` parts first (NetCDF has no complex
+    type), and the ``command`` that produced the result joins the provenance attributes.
+
+    Parameters
+    ----------
+    path : str
+        The file (``.nc``).
+    dataset : xarray.Dataset
+        What ``to_xarray()`` of a result returned.
+    command : str, optional
+        The command line, stored as the ``command`` attribute.
+
+    Raises
+    ------
+    ValueError
+        ``--out PATH: cannot write it (reason)``; the previous file, if any, is intact.
+    """
+    ds = split_complex(dataset)
+    if command is not None:
+        # A file name that is not UTF-8 reaches argv as surrogate escapes: keep them visible.
+        ds.attrs["command"] = command.encode("utf-8", "backslashreplace").decode("utf-8")
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="scipy")
