@@ -79,7 +79,7 @@ class ConvergenceStudy(List[ConvergenceRow]):
             Dimension ``change`` (the coordinate names the resolution axis refined twofold,
             ``"coarsened"`` or ``"prism"``), variable ``max_rel_change`` (relative, units
             ``"1"``); attributes: ``gravpy_version``, ``setup`` and ``resolution`` (JSON),
-            ``d0_m``, ``configs`` (JSON) and ``harmonics``. Every variable has ``units`` and
+            ``d0_m``, ``configs`` and ``harmonics`` (JSON). Every variable has ``units`` and
             ``long_name``.
 
         Raises

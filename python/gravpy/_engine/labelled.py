@@ -74,8 +74,9 @@ def _plain(value: Any) -> Any:
 
 
 def attribute(value: Any) -> Any:
-    """``value`` in a form a NetCDF attribute can hold: a string, an int, a float or a 1-D
-    numeric array; booleans as 0/1, dicts and lists of strings as JSON strings.
+    """``value`` in a form a NetCDF attribute can hold and give back unchanged: a string, an
+    int or a float as it is (a boolean as 0 or 1), anything else (a sequence, a dict) as a
+    JSON string (NetCDF would give a one-element array back as a number).
 
     Parameters
     ----------
@@ -84,20 +85,14 @@ def attribute(value: Any) -> Any:
 
     Returns
     -------
-    str, int, float or ndarray
+    str, int or float
     """
-    if isinstance(value, (bool, np.bool_)):
-        return int(value)
-    if isinstance(value, (int, np.integer)):
+    if isinstance(value, (bool, np.bool_, int, np.integer)):
         return int(value)
     if isinstance(value, (float, np.floating)):
         return float(value)
     if isinstance(value, str):
         return value
-    if isinstance(value, (list, tuple, np.ndarray)):
-        arr = np.asarray(value)
-        if arr.ndim == 1 and arr.size and arr.dtype.kind in "if":
-            return arr.astype(np.float64 if arr.dtype.kind == "f" else np.int32)
     return json.dumps(_plain(value), separators=(",", ":"))
 
 
