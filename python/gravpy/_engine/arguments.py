@@ -29,7 +29,7 @@ from typing import Any, Callable, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from ..errors import ArgumentTypeError
+from ..errors import ArgumentTypeError, InvalidValueError
 
 __all__ = ["checked", "check_fields"]
 
@@ -176,7 +176,7 @@ def _check(name: str, value: Any, hint: Any) -> Any:
         shown = repr(value)
         shown = shown if len(shown) <= 60 else shown[:57] + "..."
         message = f"{name} = {shown} is not allowed: it must be {_describe(hint)}"
-        raise (ValueError if e.wrong_length else ArgumentTypeError)(message) from None
+        raise (InvalidValueError if e.wrong_length else ArgumentTypeError)(message) from None
 
 
 def _hints(owner: Any, annotations: dict[str, Any]) -> dict[str, Any]:

@@ -14,6 +14,7 @@ from .arguments import checked
 from .limits import max_harmonic
 from .setups import Setup, paper_setup
 from .sweep import sweep
+from ..errors import InvalidValueError
 
 if TYPE_CHECKING:
     import pandas
@@ -169,7 +170,7 @@ def convergence_study(
     base = gamma(res)
     driven = np.abs(base) > 0
     if not np.any(driven):
-        raise ValueError(
+        raise InvalidValueError(
             f"Gamma is zero for harmonics {list(harmonics)} in this setup (half-turn-symmetric "
             "bodies drive even harmonics only): nothing to converge"
         )

@@ -23,6 +23,7 @@ import time
 from typing import Any, Callable, Generic, Optional, Sequence, TypeVar, Union
 
 from .interrupts import interrupted_since
+from ..errors import InvalidValueError, OutOfRangeError
 
 __all__ = ["ExecutorLike", "is_dask_client", "check_executor", "map_chunks", "chunked"]
 
@@ -55,7 +56,7 @@ def check_executor(executor: object) -> None:
 def chunked(count: int, chunk_size: int) -> list[range]:
     """Split ``range(count)`` into consecutive ranges of at most ``chunk_size``."""
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-        raise ValueError(f"chunk_size = {chunk_size!r} is not allowed: it must be an integer >= 1")
+        raise OutOfRangeError(f"chunk_size = {chunk_size!r} is not allowed: it must be an integer >= 1")
     return [range(i, min(i + chunk_size, count)) for i in range(0, count, chunk_size)]
 
 
@@ -99,7 +100,7 @@ def map_chunks(
     check_executor(executor)
     weights = list(sizes) if sizes is not None else [1] * len(chunks)
     if len(weights) != len(chunks):
-        raise ValueError(f"sizes has {len(weights)} entries for {len(chunks)} chunks")
+        raise InvalidValueError(f"sizes has {len(weights)} entries for {len(chunks)} chunks")
     from tqdm.auto import tqdm
 
     bar = tqdm(total=sum(weights), desc=desc, unit=unit, disable=not progress, leave=False)

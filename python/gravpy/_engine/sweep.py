@@ -25,7 +25,7 @@ from .limits import (
 )
 from .. import _gravpy
 from .error_bar import NOISE_CONTENT, RELATIVE_WARNING, gamma_error_bar
-from ..errors import GravpyError
+from ..errors import ArgumentTypeError, GravpyError, InvalidValueError, OutOfRangeError
 from .executors import ExecutorLike, check_executor, chunked, map_chunks
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
@@ -107,12 +107,12 @@ class SweepResult:
         try:
             i = self.configs.index(config)
         except ValueError:
-            raise ValueError(
+            raise InvalidValueError(
                 f"config = {config!r} is not in this result: it has {list(self.configs)}"
             ) from None
         matches = np.flatnonzero(self.harmonics == harmonic)
         if matches.size == 0:
-            raise ValueError(
+            raise InvalidValueError(
                 f"harmonic = {harmonic} is not in this result: it has {self.harmonics.tolist()}"
             )
         return i, int(matches[0])
@@ -122,10 +122,10 @@ class SweepResult:
         i, j = self.index(config, harmonic)
         arrays = [f.name for f in dataclasses.fields(self) if f.name not in ("configs", "mode")]
         if name not in arrays:
-            raise ValueError(f"{name!r} is not a field of the result: use one of {', '.join(arrays)}")
+            raise InvalidValueError(f"{name!r} is not a field of the result: use one of {', '.join(arrays)}")
         values = getattr(self, name)
         if values is None:
-            raise ValueError(f"{name} is not available for mode {self.mode!r}")
+            raise InvalidValueError(f"{name} is not available for mode {self.mode!r}")
         return np.asarray(np.asarray(values)[i, j])
 
     def records(self) -> list[dict[str, Any]]:
@@ -225,9 +225,9 @@ def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
             raise TypeError
         arr = np.atleast_1d(np.asarray(raw, dtype=np.float64))
     except (TypeError, ValueError):
-        raise ValueError(f"d0 = {d0!r} is not allowed: it must be real distances in m") from None
+        raise InvalidValueError(f"d0 = {d0!r} is not allowed: it must be real distances in m") from None
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
+        raise InvalidValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
     check_count("d0 (distances)", arr.size, MAX_D0_COUNT)
     return np.ascontiguousarray(arr)
 
@@ -318,9 +318,9 @@ def sweep(
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
     if not isinstance(setup, Setup):
-        raise ValueError(f"setup must be a gravpy.Setup, got {type(setup).__name__}")
+        raise ArgumentTypeError(f"setup must be a gravpy.Setup, got {type(setup).__name__}")
     if not isinstance(resolution, Resolution):
-        raise ValueError(f"resolution must be a gravpy.Resolution, got {type(resolution).__name__}")
+        raise ArgumentTypeError(f"resolution must be a gravpy.Resolution, got {type(resolution).__name__}")
     distances = _as_distances(d0)
     names = list(configs) if configs is not None else setup.configuration_names()
     if isinstance(harmonics, int):  # numpy integers are ints by now (@checked)
@@ -331,14 +331,14 @@ def sweep(
     harmonic_list: list[int] = []
     for n in harmonics:
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < n < 2**31:
-            raise ValueError(
+            raise OutOfRangeError(
                 f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
                 f"{resolution.angles // 2} (half the angle samples)"
             )
         harmonic_list.append(int(n))
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
                                 or not 0 < threads <= 1024):
-        raise ValueError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
+        raise OutOfRangeError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
     # The extension takes unsigned integers: catch negative values here, where they still
     # give a ValueError naming the argument instead of an OverflowError.
     for n in harmonic_list:
@@ -557,7 +557,7 @@ def chunked_sweep(
         )
     check_executor(executor)
     if distances.ndim != 1 or distances.size == 0:
-        raise ValueError(
+        raise InvalidValueError(
             f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}"
         )
     ranges = chunked(int(distances.size), chunk_size)

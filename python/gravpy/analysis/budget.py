@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal, Optional
 
 from .._engine.arguments import checked
+from ..errors import OutOfRangeError
 
 __all__ = [
     "BudgetRow",
@@ -240,7 +241,7 @@ def _check(name: str, value: float, low: float = 0.0, strict: bool = False) -> N
     bad = not math.isfinite(value) or (value <= low if strict else value < low)
     if bad:
         op = ">" if strict else ">="
-        raise ValueError(f"{name} = {value!r} is not allowed: it must be finite and {op} {low}")
+        raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be finite and {op} {low}")
 
 
 @checked
@@ -302,7 +303,7 @@ def measurement_budget(
         if opt is not None:
             _check(name, opt)
     if isinstance(n_measurements, bool) or not isinstance(n_measurements, int) or n_measurements < 1:
-        raise ValueError(f"n_measurements = {n_measurements!r} is not allowed: it must be an integer >= 1")
+        raise OutOfRangeError(f"n_measurements = {n_measurements!r} is not allowed: it must be an integer >= 1")
     s = systematics
     mm = 1e3
     phase = "-" if gamma_phase_su_deg is None else f"{gamma_phase_su_deg:.2f} deg"

@@ -39,6 +39,14 @@ from .sdof import SdofFit, SweepData, fit_sdof, synthetic_sweep
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
 from .uncertainty import UncertaintyResult, two_bar_configurations
+from ..errors import (
+    ConfigurationError,
+    InvalidValueError,
+    MissingValueError,
+    NumericalError,
+    OutOfRangeError,
+    TooLargeError,
+)
 
 if TYPE_CHECKING:
     import pandas
@@ -107,22 +115,22 @@ class Measurement:
     def __post_init__(self) -> None:
         check_fields(self)
         if isinstance(self.harmonic, bool) or int(self.harmonic) != self.harmonic or self.harmonic < 1:
-            raise ValueError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
+            raise OutOfRangeError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
         object.__setattr__(self, "harmonic", int(self.harmonic))
         positive = ("d0", "amplitude", "q", "f0_hz")
         non_negative = ("amplitude_su", "q_su", "f0_hz_su", "d0_su")
         for name in positive + non_negative + ("phase_deg",):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite number")
+                raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be a finite number")
         for name in positive:
             if getattr(self, name) <= 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
+                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
         for name in non_negative:
             if getattr(self, name) < 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
+                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
         if not -1.0 <= self.amplitude_q_corr <= 1.0:
-            raise ValueError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
+            raise OutOfRangeError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
 
     @classmethod
     def from_fit(
@@ -178,13 +186,13 @@ class GammaModel:
     ) -> "GammaModel":
         """Compute Gamma on ``grid`` (m) for the configurations and harmonics."""
         if interpolation not in ("local", "global", "exact"):
-            raise ValueError(f"interpolation = {interpolation!r} is not allowed: use 'local', 'global' or 'exact'")
+            raise InvalidValueError(f"interpolation = {interpolation!r} is not allowed: use 'local', 'global' or 'exact'")
         s = setup if setup is not None else paper_setup()
         r = resolution if resolution is not None else Resolution.default()
         check_count("grid (Gamma grid distances)", sized_count(grid), MAX_D0_COUNT)
         g = np.unique(np.asarray(grid, dtype=np.float64))
         if g.size < 3:
-            raise ValueError("the Gamma grid needs at least 3 distances")
+            raise InvalidValueError("the Gamma grid needs at least 3 distances")
         result = sweep(s, g, configs=configs, harmonics=harmonics, resolution=r, threads=threads, progress=progress)
         return cls(s, r, tuple(configs), tuple(int(n) for n in harmonics), g, result.gamma, interpolation, threads)
 
@@ -192,9 +200,9 @@ class GammaModel:
         try:
             i = self.configs.index(config)
         except ValueError:
-            raise ValueError(f"config = {config!r} is not in the model: it has {list(self.configs)}") from None
+            raise InvalidValueError(f"config = {config!r} is not in the model: it has {list(self.configs)}") from None
         if harmonic not in self.harmonics:
-            raise ValueError(f"harmonic = {harmonic} is not in the model: it has {list(self.harmonics)}")
+            raise InvalidValueError(f"harmonic = {harmonic} is not in the model: it has {list(self.harmonics)}")
         return np.asarray(self.gamma[i, self.harmonics.index(harmonic)])
 
     def at(self, config: str, harmonic: int, d0: float) -> tuple[complex, float]:
@@ -202,7 +210,7 @@ class GammaModel:
         row = self._row(config, harmonic)
         x = self.grid
         if not x[0] <= d0 <= x[-1]:
-            raise ValueError(
+            raise OutOfRangeError(
                 f"d0 = {d0} m is outside the model grid {x[0]}..{x[-1]} m: extend the grid"
             )
         # |Gamma| = 0 (an undriven harmonic) gives -inf here and is refused by the caller.
@@ -384,7 +392,7 @@ def _gamma_su_lookup(
         return float(np.interp(d0, source.d0, source.gamma_rel_su[i, j]))
     value = float(source)
     if not (math.isfinite(value) and value >= 0):
-        raise ValueError(f"gamma_rel_su = {source!r} is not allowed: it must be finite and >= 0")
+        raise OutOfRangeError(f"gamma_rel_su = {source!r} is not allowed: it must be finite and >= 0")
     return value
 
 
@@ -401,7 +409,7 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
     stop = math.ceil(hi / step - 1e-9) * step
     count = max(int(round((stop - start) / step)) + 1, 3)
     if count > MAX_GAMMA_GRID:
-        raise ValueError(
+        raise TooLargeError(
             f"d0 = {lo:g}..{hi:g} m: the Gamma grid in {1e3 * step:g} mm steps over the measured "
             f"distances would have {count} distances, over the cap of {MAX_GAMMA_GRID}; check "
             "the d0 column (m), pass grid= or use interpolation='exact'"
@@ -445,14 +453,14 @@ def estimate_g(
         Coverage factor of the band (1.96: 95 %).
     """
     if not measurements:
-        raise ValueError("measurements must not be empty")
+        raise MissingValueError("measurements must not be empty")
     if not (math.isfinite(k) and k > 0):
-        raise ValueError(f"k = {k!r} is not allowed: it must be finite and > 0")
+        raise OutOfRangeError(f"k = {k!r} is not allowed: it must be finite and > 0")
     s = setup if setup is not None else paper_setup()
     allowed = s.configuration_names()
     for i, m in enumerate(measurements):
         if m.config not in allowed:
-            raise ValueError(f"measurement {i + 1}: config = {m.config!r} is not allowed: this setup has {allowed}")
+            raise ConfigurationError(f"measurement {i + 1}: config = {m.config!r} is not allowed: this setup has {allowed}")
         s.check_distance(m.d0)
     configs = sorted({m.config for m in measurements}, key=allowed.index)
     harmonics = sorted({m.harmonic for m in measurements})
@@ -467,7 +475,7 @@ def estimate_g(
     for m in measurements:
         gamma, a = model.at(m.config, m.harmonic, m.d0)
         if not (abs(gamma) > 0 and math.isfinite(abs(gamma))):
-            raise ValueError(
+            raise NumericalError(
                 f"measurement {m.config} n = {m.harmonic} at d0 = {m.d0} m: the model's Gamma is "
                 f"{abs(gamma)} there (symmetric bars drive even harmonics only), so G cannot be "
                 "estimated from it"
@@ -491,7 +499,7 @@ def estimate_g(
     g = np.array([v.g for v in values])
     sigma = np.array([v.statistical for v in values]) * g
     if np.any(sigma <= 0):
-        raise ValueError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
+        raise OutOfRangeError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
     w = 1.0 / sigma**2
     mean = float(np.sum(w * g) / np.sum(w))
     stat = float(1.0 / math.sqrt(np.sum(w)))
@@ -549,7 +557,7 @@ def synthetic_campaign(
     at each d0.
     """
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100_000:
-        raise ValueError(f"n = {n!r} is not allowed: it must be an integer from 1 to 100000")
+        raise OutOfRangeError(f"n = {n!r} is not allowed: it must be an integer from 1 to 100000")
     s = setup if setup is not None else paper_setup()
     names = list(configs) if configs is not None else two_bar_configurations(s)
     hs = [int(h) for h in harmonics]

@@ -11,6 +11,7 @@ import numpy.typing as npt
 
 from .._engine.arrays import FloatArray
 from .._engine.arguments import checked
+from ..errors import InvalidValueError, NumericalError, OutOfRangeError
 
 __all__ = ["PowerLawFit", "fit_power_law", "interpolate_phase"]
 
@@ -37,15 +38,15 @@ class PowerLawFit:
 
 def _check(d0: FloatArray, y: FloatArray) -> None:
     if d0.ndim != 1 or d0.shape != y.shape or d0.size < 3:
-        raise ValueError(
+        raise InvalidValueError(
             f"d0 and values must be 1-D of the same length >= 3, got {d0.shape} and {y.shape}"
         )
     if not (np.all(np.isfinite(d0)) and np.all(d0 > 0)):
-        raise ValueError("d0 must be finite and > 0 m")
+        raise OutOfRangeError("d0 must be finite and > 0 m")
     if np.unique(d0).size < 3:
-        raise ValueError("d0 must hold at least 3 different distances for a power-law fit")
+        raise InvalidValueError("d0 must hold at least 3 different distances for a power-law fit")
     if not (np.all(np.isfinite(y)) and np.all(y > 0)):
-        raise ValueError("values must be finite and > 0 for a power-law fit")
+        raise OutOfRangeError("values must be finite and > 0 for a power-law fit")
 
 
 def _stationarity(a: float, log_x: FloatArray, log_y: FloatArray) -> float:
@@ -142,7 +143,7 @@ def _variable_projection(x: FloatArray, y: FloatArray, start: float) -> tuple[fl
             f_lo = f(lo)
         step *= 2.0
     else:
-        raise ValueError("the data have no least-squares power law: the fit did not converge")
+        raise NumericalError("the data have no least-squares power law: the fit did not converge")
     exponent = _brent_root(f, lo, hi, f_lo, f_hi)
     # gamma(a) in the scaled distances t = x / median: x^-a = median^-a t^-a.
     u = np.exp(-exponent * log_x)
@@ -174,7 +175,7 @@ def fit_power_law(
     """
     x = np.asarray(d0, dtype=float)
     if np.iscomplexobj(values):
-        raise ValueError("values must be real amplitudes (take abs() of complex Gamma first)")
+        raise InvalidValueError("values must be real amplitudes (take abs() of complex Gamma first)")
     y = np.asarray(values, dtype=float)
     _check(x, y)
     slope, intercept = np.polyfit(np.log(x), np.log(y), 1)
@@ -182,7 +183,7 @@ def fit_power_law(
     if method == "nonlinear":
         gamma, exponent = _variable_projection(x, y, exponent)
     elif method != "loglog":
-        raise ValueError(f"method = {method!r} is not allowed: use 'nonlinear' or 'loglog'")
+        raise InvalidValueError(f"method = {method!r} is not allowed: use 'nonlinear' or 'loglog'")
     prediction = gamma * x ** (-exponent)
     ss_res = float(np.sum((y - prediction) ** 2))
     ss_tot = float(np.sum((y - y.mean()) ** 2))
@@ -213,7 +214,7 @@ def interpolate_phase(
     x = np.asarray(d0, dtype=float)
     phases = np.asarray(phase, dtype=float)
     if x.ndim != 1 or x.shape != phases.shape or x.size == 0:
-        raise ValueError(f"d0 and phase must be 1-D of the same length, got {x.shape} and {phases.shape}")
+        raise InvalidValueError(f"d0 and phase must be 1-D of the same length, got {x.shape} and {phases.shape}")
     order = np.argsort(x)
     # Unwrap along increasing d0: unwrapping in the caller's order breaks for unsorted input.
     p = np.unwrap(phases[order])

@@ -22,6 +22,7 @@ from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from .._engine.sweep import sweep
 from .uncertainty import UncertainInput, checked_request, perturbed_setup
+from ..errors import InvalidValueError, OutOfRangeError
 
 if TYPE_CHECKING:
     import pandas
@@ -88,7 +89,7 @@ class LinearUncertaintyResult:
             return self.abs_contribution
         if quantity == "phase":
             return self.phase_contribution
-        raise ValueError(f"quantity = {quantity!r} is not allowed: use 'abs' or 'phase'")
+        raise InvalidValueError(f"quantity = {quantity!r} is not allowed: use 'abs' or 'phase'")
 
     def maximum(self, quantity: str = "abs") -> dict[str, Any]:
         """The largest combined SU over the grid and where it is: keys ``value`` (relative, or
@@ -232,7 +233,7 @@ def linear_uncertainty(
     LinearUncertaintyResult
     """
     if not (isinstance(step, (int, float)) and np.isfinite(step) and step > 0):
-        raise ValueError(f"step = {step!r} is not allowed: it must be finite and > 0 (in standard uncertainties)")
+        raise OutOfRangeError(f"step = {step!r} is not allowed: it must be finite and > 0 (in standard uncertainties)")
     s, r, distances, names, inp = checked_request(setup, d0, configs, inputs, resolution, threads)
     orders = [int(n) for n in harmonics]
     base = s.to_dict()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import re
 from typing import Any, Optional, Sequence
+from ..errors import InvalidValueError, OutOfRangeError
 
 __all__ = ["locate_input", "perturbed_setup"]
 
@@ -24,23 +25,23 @@ def locate_input(name: str, n_bars: int) -> tuple[Optional[int], str, str]:
     perturbable setup field."""
     m = _NAME.match(name)
     if m is None:
-        raise ValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
+        raise InvalidValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
                          f"'bars[<i>].<field>' or {list(_TOP_FIELDS)}")
     det, bar, bar_field, top = m.groups()
     if det is not None:
         if det not in _DETECTOR_FIELDS:
-            raise ValueError(f"input {name!r}: detector field must be one of {list(_DETECTOR_FIELDS)} "
+            raise InvalidValueError(f"input {name!r}: detector field must be one of {list(_DETECTOR_FIELDS)} "
                              "(resonance frequency, stiffness and Q are measured and kept fixed)")
         return None, "detector", det
     if bar is not None:
         i = int(bar)
         if i >= n_bars:
-            raise ValueError(f"input {name!r}: bar index must be from 0 to {n_bars - 1}")
+            raise OutOfRangeError(f"input {name!r}: bar index must be from 0 to {n_bars - 1}")
         if bar_field not in _BAR_FIELDS:
-            raise ValueError(f"input {name!r}: bar field must be one of {list(_BAR_FIELDS)}")
+            raise InvalidValueError(f"input {name!r}: bar field must be one of {list(_BAR_FIELDS)}")
         return i, "bars", bar_field
     if top not in _TOP_FIELDS:
-        raise ValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
+        raise InvalidValueError(f"input name {name!r} is not allowed: use 'detector.<field>', "
                          f"'bars[<i>].<field>' or {list(_TOP_FIELDS)}")
     return None, "", top
 

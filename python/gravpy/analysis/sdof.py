@@ -31,6 +31,7 @@ import numpy.typing as npt
 from .._engine.arrays import ComplexArray, FloatArray
 from .._engine.arguments import checked
 from .._engine.limits import MAX_SWEEP_POINTS, check_count
+from ..errors import InvalidValueError, NumericalError, OutOfRangeError
 
 __all__ = [
     "SweepData",
@@ -99,26 +100,26 @@ class SweepData:
         object.__setattr__(self, "frequency", f)
         object.__setattr__(self, "velocity", v)
         if f.ndim != 1 or v.shape != f.shape:
-            raise ValueError(
+            raise InvalidValueError(
                 f"frequency and velocity must be 1-D of the same length, got {f.shape} and {v.shape}"
             )
         if not np.all(np.isfinite(f)) or np.any(f <= 0):
-            raise ValueError("frequency_hz must be finite and > 0 Hz")
+            raise OutOfRangeError("frequency_hz must be finite and > 0 Hz")
         if np.unique(f).size != f.size:
-            raise ValueError("frequency_hz must not repeat a frequency")
+            raise InvalidValueError("frequency_hz must not repeat a frequency")
         if not np.all(np.isfinite(v)):
-            raise ValueError("velocity_re and velocity_im must be finite")
+            raise OutOfRangeError("velocity_re and velocity_im must be finite")
         for name in OPTIONAL_SERIES:
             value = getattr(self, name)
             if value is None:
                 continue
             arr = np.asarray(value, dtype=np.float64)
             if arr.shape != f.shape:
-                raise ValueError(f"{name} must have one value per frequency ({f.size}), got {arr.shape}")
+                raise InvalidValueError(f"{name} must have one value per frequency ({f.size}), got {arr.shape}")
             if not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name} must be finite")
+                raise OutOfRangeError(f"{name} must be finite")
             if name == "sigma" and np.any(arr <= 0):
-                raise ValueError("sigma must be > 0 m/s")
+                raise OutOfRangeError("sigma must be > 0 m/s")
             object.__setattr__(self, name, arr)
 
     @property
@@ -268,7 +269,7 @@ def _param_index(name: str) -> int:
     try:
         return PARAMETERS.index(name)
     except ValueError:
-        raise ValueError(f"parameter {name!r} is not allowed: use one of {list(PARAMETERS)}") from None
+        raise InvalidValueError(f"parameter {name!r} is not allowed: use one of {list(PARAMETERS)}") from None
 
 
 def _initial_guess(f: FloatArray, v: ComplexArray) -> tuple[float, float, complex, complex]:
@@ -322,10 +323,10 @@ def fit_sdof(
 
     f, v = data.frequency, data.velocity
     if not np.any(np.abs(v) > 0):
-        raise ValueError("the sweep has no resonance signal: every velocity is 0 m/s")
+        raise InvalidValueError("the sweep has no resonance signal: every velocity is 0 m/s")
     n = f.size
     if n < len(PARAMETERS):
-        raise ValueError(
+        raise InvalidValueError(
             f"the sweep has {n} points, fewer than the SDOF model's {len(PARAMETERS)} parameters "
             f"({', '.join(PARAMETERS)}): it needs at least {len(PARAMETERS)}"
         )
@@ -374,7 +375,7 @@ def fit_sdof(
     # To physical parameters: (f0, Q, amplitude, phase_deg, C_re, C_im).
     amp = abs(v0)
     if not (amp > 0 and math.isfinite(amp)):
-        raise ValueError(
+        raise NumericalError(
             f"the sweep has no resonance signal: the fitted amplitude at resonance is {amp} m/s"
         )
     phase = math.degrees(math.atan2(v0.imag, v0.real))
@@ -451,14 +452,14 @@ def synthetic_sweep(
         Seed of the noise.
     """
     if isinstance(points, bool) or not isinstance(points, int) or points < len(PARAMETERS):
-        raise ValueError(f"points = {points!r} is not allowed: it must be an integer >= {len(PARAMETERS)}")
+        raise OutOfRangeError(f"points = {points!r} is not allowed: it must be an integer >= {len(PARAMETERS)}")
     check_count("points", points, MAX_SWEEP_POINTS)
     for name, value in (("f0", f0), ("q", q), ("span", span), ("snr", snr)):
         if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} = {value!r} is not allowed: it must be finite and > 0")
+            raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be finite and > 0")
     sigma = abs(v0) / snr if noise is None else float(noise)
     if not (math.isfinite(sigma) and sigma > 0):
-        raise ValueError(f"noise = {noise!r} is not allowed: it must be finite and > 0 m/s")
+        raise OutOfRangeError(f"noise = {noise!r} is not allowed: it must be finite and > 0 m/s")
     width = f0 / q
     f = f0 + width * np.linspace(-0.5 * span, 0.5 * span, points)
     rng = np.random.default_rng(seed)

@@ -49,6 +49,7 @@ from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
 from .perturbation import locate_input, perturbed_setup
 from .sobol import linear_shares, sobol_deviates
+from ..errors import ConfigurationError, InvalidValueError, MissingValueError, OutOfRangeError
 
 if TYPE_CHECKING:
     import pandas
@@ -263,7 +264,7 @@ class UncertaintyResult:
         try:
             return self.configs.index(config), int(np.flatnonzero(self.harmonics == harmonic)[0])
         except (ValueError, IndexError):
-            raise ValueError(
+            raise InvalidValueError(
                 f"the QMC result has no {config} n = {harmonic}: it has {list(self.configs)}, "
                 f"n = {self.harmonics.tolist()}"
             ) from None
@@ -287,7 +288,7 @@ class UncertaintyResult:
             return self.abs_shares
         if quantity == "phase":
             return self.phase_shares
-        raise ValueError(f"quantity = {quantity!r} is not allowed: use 'abs' or 'phase'")
+        raise InvalidValueError(f"quantity = {quantity!r} is not allowed: use 'abs' or 'phase'")
 
     def ranking(self, quantity: str = "abs", by_group: bool = False) -> list[tuple[str, float]]:
         """Inputs (or groups) by their share of the variance, largest first, weighted by
@@ -402,28 +403,28 @@ def checked_request(
     r = resolution if resolution is not None else qmc_resolution()
     distances = MEASURED_D0 if d0 is None else np.atleast_1d(np.asarray(d0, dtype=np.float64))
     if distances.ndim != 1 or distances.size == 0:
-        raise ValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}")
+        raise InvalidValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}")
     for d in distances:
         s.check_distance(float(d))
     names = list(configs) if configs is not None else two_bar_configurations(s)
     allowed = s.configuration_names()
     for c in names:
         if c not in allowed:
-            raise ValueError(f"config = {c!r} is not allowed: this setup has {allowed}")
+            raise ConfigurationError(f"config = {c!r} is not allowed: this setup has {allowed}")
     if threads is not None and int(threads) < 1:
-        raise ValueError(f"threads = {threads} is not allowed: it must be an integer >= 1")
+        raise OutOfRangeError(f"threads = {threads} is not allowed: it must be an integer >= 1")
     inp = tuple(inputs) if inputs is not None else paper_inputs(s)
     if not inp:
-        raise ValueError("inputs must not be empty")
+        raise MissingValueError("inputs must not be empty")
     for i in inp:
         locate_input(i.name, len(s.bars))
         if not (np.isfinite(i.standard_uncertainty) and i.standard_uncertainty >= 0):
-            raise ValueError(
+            raise OutOfRangeError(
                 f"input {i.name!r}: standard_uncertainty = {i.standard_uncertainty!r} is not "
                 "allowed: it must be finite and >= 0"
             )
     if len({i.name for i in inp}) != len(inp):
-        raise ValueError("inputs must not name a field twice")
+        raise InvalidValueError("inputs must not name a field twice")
     return s, r, distances, names, inp
 
 
@@ -479,12 +480,12 @@ def model_uncertainty(
     """
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2 \
             or int(samples) & (int(samples) - 1) or samples > 2**20:
-        raise ValueError(
+        raise OutOfRangeError(
             f"samples = {samples!r} is not allowed: it must be a power of two from 2 to 2^20 "
             "(Sobol balance), e.g. 256, 1024 or 2048"
         )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
+        raise OutOfRangeError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
     s, r, distances, names, inp = checked_request(setup, d0, configs, inputs, resolution, threads)
     samples = int(samples)
     z = sobol_deviates(len(inp), samples, int(seed))

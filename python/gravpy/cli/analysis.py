@@ -26,6 +26,7 @@ from ..io.sweeps import read_sweep_csv
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 from ..analysis.estimate import COVERAGE_K
 from ..analysis.sdof import MIN_R2
+from ..errors import InputFileError, OutOfRangeError, with_context
 
 # The modules behind each command are imported when it runs, so that the start-up of the CLI
 # (and of `gravpy table2`) does not pay for them.
@@ -114,7 +115,7 @@ def _needs_dask(args: argparse.Namespace) -> None:
 def _open_executor(args: argparse.Namespace, stack: ExitStack) -> ExecutorLike:
     if args.workers is not None:
         if args.workers < 1:
-            raise ValueError(f"--workers = {args.workers} is not allowed: it must be at least 1")
+            raise OutOfRangeError(f"--workers = {args.workers} is not allowed: it must be at least 1")
         import concurrent.futures
         import multiprocessing
 
@@ -256,12 +257,12 @@ def _run_fit_sdof(args: argparse.Namespace, setup: Setup, res: Resolution, progr
     from ..io.sweeps import read_sweep_csv
 
     if not (math.isfinite(args.min_r2) and 0 <= args.min_r2 <= 1):
-        raise ValueError(f"--min-r2 = {args.min_r2} is not allowed: it must be from 0 to 1")
+        raise OutOfRangeError(f"--min-r2 = {args.min_r2} is not allowed: it must be from 0 to 1")
     data = read_sweep_csv(args.file)
     try:
         fit = fit_sdof(data, min_r2=args.min_r2)
     except ValueError as e:  # numpy.linalg.LinAlgError too: name the file it came from
-        raise ValueError(f"{args.file}: the SDOF fit failed: {e}") from None
+        raise with_context(e, f"{args.file}: the SDOF fit failed", InputFileError) from None
     out = fit.to_dict()
     out["file"] = args.file
     if not args.json:

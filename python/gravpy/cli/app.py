@@ -32,6 +32,7 @@ from .processes import (
     install_sigterm_handler,
     restore_sigterm_handler,
 )
+from ..errors import InvalidValueError
 
 __all__ = ["main", "build_parser"]
 
@@ -137,14 +138,14 @@ def _check_out(args: argparse.Namespace) -> None:
     p = Path(args.out)
     allowed = tuple(getattr(args, "out_formats", RESULT_FORMATS))
     if p.suffix.lower() not in allowed:
-        raise ValueError(
+        raise InvalidValueError(
             f"--out {args.out}: the file must end in {', '.join(allowed[:-1])} or {allowed[-1]} "
             f"for `{args.command}`"
         )
     if not p.parent.is_dir():
-        raise ValueError(f"--out {args.out}: the directory {str(p.parent)!r} does not exist")
+        raise InvalidValueError(f"--out {args.out}: the directory {str(p.parent)!r} does not exist")
     if p.is_dir():
-        raise ValueError(f"--out {args.out}: is a folder, not a file")
+        raise InvalidValueError(f"--out {args.out}: is a folder, not a file")
     if p.suffix.lower() in NETCDF_FORMATS:
         check("xarray", extra="xarray", what="NetCDF output", verb="needs")
     # Every file the command reads (a setup, a sweep or measurement CSV, ...) is an option or
@@ -154,7 +155,7 @@ def _check_out(args: argparse.Namespace) -> None:
               if isinstance(v, str) and os.path.isfile(v)]
     same = same_file_as(p, inputs)
     if same is not None:
-        raise ValueError(f"--out {args.out}: is the input {same}; write the results to another file")
+        raise InvalidValueError(f"--out {args.out}: is the input {same}; write the results to another file")
 
 
 def _error(message: object) -> int:

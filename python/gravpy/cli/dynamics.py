@@ -10,6 +10,7 @@ from typing import Any, Optional
 from ..analysis.dynamics.modes import MODE_NAMES, PAPER_PENDULUM_FREQUENCY, higher_modes
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
+from ..errors import InvalidValueError
 
 __all__ = ["register"]
 
@@ -115,7 +116,7 @@ def _fmt(v: Optional[float]) -> str:
 
 def _run_modes(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if args.laser is not None and len(args.laser) != 3:
-        raise ValueError(f"--laser was given {len(args.laser)} times: give it exactly 3 times (m)")
+        raise InvalidValueError(f"--laser was given {len(args.laser)} times: give it exactly 3 times (m)")
     r = higher_modes(
         setup,
         args.d0,

@@ -15,6 +15,7 @@ from .._engine.setups import Setup
 from .._engine.sweep import sweep
 from ..analysis.paper import PAPER_TABLE2, spectrum, table2
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
+from ..errors import OutOfRangeError
 
 __all__ = ["register"]
 
@@ -45,9 +46,9 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
 
 def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if not 3 <= args.d0_count <= MAX_D0_COUNT:
-        raise ValueError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to {MAX_D0_COUNT}")
+        raise OutOfRangeError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to {MAX_D0_COUNT}")
     if not (np.isfinite(args.d0_min) and np.isfinite(args.d0_max) and 0 < args.d0_min < args.d0_max):
-        raise ValueError(
+        raise OutOfRangeError(
             f"--d0-min {args.d0_min} and --d0-max {args.d0_max} are not allowed: they must be "
             "finite with 0 < d0-min < d0-max (m)"
         )
@@ -107,7 +108,7 @@ def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress
 
 def _run_spectrum(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if args.max_harmonic < 1:
-        raise ValueError(f"--max-harmonic = {args.max_harmonic} is not allowed: it must be at least 1")
+        raise OutOfRangeError(f"--max-harmonic = {args.max_harmonic} is not allowed: it must be at least 1")
     lines = spectrum(setup, args.d0, args.config, max_harmonic=args.max_harmonic, resolution=res, threads=args.threads)
     if not args.json:
         print(f"Modal force spectrum, {args.config}, d0 = {args.d0} m")

@@ -19,6 +19,7 @@ from .._engine.setups import Setup
 from .._engine.limits import MAX_D0_COUNT
 from .._optional import require
 from .values import bounded, relative_uncertainty
+from ..errors import InvalidValueError, OutOfRangeError, with_context
 
 __all__ = ["register", "FIGURE_HELP"]
 
@@ -135,7 +136,7 @@ def _runner(name: str, compute: Callable[..., Computed]) -> Callable[..., dict[s
             try:
                 written = str(plots.save_figure(fig, out))
             except ValueError as e:
-                raise ValueError(f"--out: {e}") from None
+                raise with_context(e, "--out", InvalidValueError) from None
             if not args.json:
                 print(f"wrote {written}: {FIGURE_HELP[name].replace('%%', '%')}")
         return {"figure": name, "file": written, **summary, "rows": data.records()}
@@ -164,7 +165,7 @@ def _distance(args: argparse.Namespace, setup: Setup, res: Resolution) -> Comput
     from ..plots import distance_data
 
     if not 3 <= args.d0_count <= MAX_D0_COUNT:
-        raise ValueError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to {MAX_D0_COUNT}")
+        raise OutOfRangeError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to {MAX_D0_COUNT}")
     d0 = np.round(np.linspace(args.d0_min, args.d0_max, args.d0_count), 12)
     d = distance_data(setup, d0, configs=args.config, harmonics=args.harmonic or [2, 4],
                       method=args.method, resolution=res, threads=args.threads)
@@ -193,7 +194,7 @@ def _prediction(args: argparse.Namespace, setup: Setup, res: Resolution) -> Comp
         lo = args.d0_min if args.d0_min is not None else 0.300
         hi = args.d0_max if args.d0_max is not None else 0.420
         if not hi > lo:
-            raise ValueError(f"--d0-max = {hi} is not allowed: it must be above --d0-min = {lo}")
+            raise OutOfRangeError(f"--d0-max = {hi} is not allowed: it must be above --d0-min = {lo}")
         d0 = np.round(np.linspace(lo, hi, max(int(round((hi - lo) / 0.005)) + 1, 3)), 12)
     d = prediction_data(setup, d0, configs=args.config, harmonics=args.harmonic or [2, 4],
                         measurements=args.measurements, samples=args.samples, seed=args.seed,

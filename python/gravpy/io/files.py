@@ -57,8 +57,9 @@ def read_text(path: PathLike, what: str) -> str:
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
-def _cannot_write(what: str, path: PathLike, e: OSError) -> ValueError:
-    return ValueError(f"{what} {path}: cannot write it ({e.strerror or e})")
+def _cannot_write(what: str, path: PathLike, e: OSError) -> GravpyError:
+    # No gravkernel variant is about writing: the base class (a ValueError, exit status 2).
+    return GravpyError(f"{what} {path}: cannot write it ({e.strerror or e})")
 
 
 @contextlib.contextmanager

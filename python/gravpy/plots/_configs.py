@@ -9,6 +9,7 @@ import numpy as np
 
 from .._engine.arrays import ComplexArray, FloatArray
 from .._engine.setups import Setup
+from ..errors import ConfigurationError, MissingValueError
 
 __all__ = ["same_direction", "circular_mean", "check_configs"]
 
@@ -29,7 +30,7 @@ def check_configs(setup: Setup, configs: Optional[Sequence[str]], default: list[
     allowed = setup.configuration_names()
     for c in names:
         if c not in allowed:
-            raise ValueError(f"config = {c!r} is not allowed: this setup has {allowed}")
+            raise ConfigurationError(f"config = {c!r} is not allowed: this setup has {allowed}")
     if not names:
-        raise ValueError("configs must not be empty")
+        raise MissingValueError("configs must not be empty")
     return names

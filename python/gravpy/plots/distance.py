@@ -19,6 +19,7 @@ from ..analysis.fits import FitMethod, PowerLawFit, fit_power_law
 from ..analysis.paper import TABLE2_DISTANCES
 from ._configs import check_configs, circular_mean, same_direction
 from .style import HARMONIC_STYLES, Style, config_color, config_marker, mm, new_figure, subplot_axes
+from ..errors import InvalidValueError, MissingValueError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -126,13 +127,13 @@ def distance_data(
     r = resolution if resolution is not None else Resolution.default()
     distances = TABLE2_DISTANCES if d0 is None else np.asarray(d0, dtype=np.float64)
     if distances.ndim != 1 or distances.size < 3:
-        raise ValueError("d0 must be a 1-D sequence of at least 3 distances (m) for the fits")
+        raise InvalidValueError("d0 must be a 1-D sequence of at least 3 distances (m) for the fits")
     names = check_configs(s, configs, s.configuration_names())
     same = same_direction(s)
     extra = [c for c in same if c not in names]
     hs = [int(n) for n in harmonics]
     if not hs:
-        raise ValueError("harmonics must not be empty")
+        raise MissingValueError("harmonics must not be empty")
     result = sweep(s, distances, configs=names + extra, harmonics=hs, resolution=r, threads=threads)
     gamma = np.asarray(result.gamma)
     ref_idx = [(names + extra).index(c) for c in same]

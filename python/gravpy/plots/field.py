@@ -14,6 +14,7 @@ from .._engine.fields import field as gravity_field
 from .._engine.resolution import Resolution
 from .._engine.setups import Cylinder, PointBody, Setup, paper_setup
 from .style import GREY, OKABE_ITO, Style, new_figure
+from ..errors import InvalidValueError, OutOfRangeError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -113,12 +114,12 @@ def field_data(
     s = setup if setup is not None else paper_setup()
     s.check_distance(float(d0))
     if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 100_000:
-        raise ValueError(f"points = {points!r} is not allowed: it must be an integer from 2 to 100000")
+        raise OutOfRangeError(f"points = {points!r} is not allowed: it must be an integer from 2 to 100000")
     if isinstance(turn_samples, bool) or not isinstance(turn_samples, int) or turn_samples < 2:
-        raise ValueError(f"turn_samples = {turn_samples!r} is not allowed: it must be an integer >= 2")
+        raise OutOfRangeError(f"turn_samples = {turn_samples!r} is not allowed: it must be an integer >= 2")
     angles = [98.0] * s.rotor_count if angles_deg is None else [float(a) for a in angles_deg]
     if len(angles) != s.rotor_count:
-        raise ValueError(
+        raise InvalidValueError(
             f"angles_deg has {len(angles)} values: the setup has {s.rotor_count} rotors"
         )
     length = s.detector.length

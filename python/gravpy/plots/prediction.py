@@ -19,6 +19,7 @@ from ..analysis.uncertainty import UncertaintyResult, model_uncertainty, two_bar
 from ..io.measurements import MeasurementSource, as_measurements
 from ._configs import check_configs, circular_mean, same_direction
 from .style import GREY, Style, config_color, config_marker, mm, new_figure, subplot_axes
+from ..errors import InvalidValueError, MissingValueError, OutOfRangeError, with_context
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -225,12 +226,12 @@ def prediction_data(
     names = check_configs(s, configs, two_bar_configurations(s))
     hs = [int(n) for n in harmonics]
     if not hs:
-        raise ValueError("harmonics must not be empty")
+        raise MissingValueError("harmonics must not be empty")
     for name, value in (("q_rel_su", q_rel_su), ("f0_rel_su", f0_rel_su), ("g_rel_su", g_rel_su)):
         if not (math.isfinite(value) and value >= 0):
-            raise ValueError(f"{name} = {value!r} is not allowed: it must be finite and >= 0")
+            raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be finite and >= 0")
     if not (math.isfinite(k) and k > 0):
-        raise ValueError(f"k = {k!r} is not allowed: it must be finite and > 0")
+        raise OutOfRangeError(f"k = {k!r} is not allowed: it must be finite and > 0")
     meas = as_measurements(measurements)
     if d0 is None:
         lo, hi = 0.300, 0.420
@@ -242,7 +243,7 @@ def prediction_data(
     else:
         distances = np.sort(np.atleast_1d(np.asarray(d0, dtype=np.float64)))
     if distances.size < 2:
-        raise ValueError("d0 must hold at least 2 distances (m)")
+        raise InvalidValueError("d0 must hold at least 2 distances (m)")
     same = same_direction(s)
     extra = [c for c in same if c not in names]
     result = sweep(s, distances, configs=names + extra, harmonics=hs, resolution=resolution,
@@ -266,7 +267,7 @@ def prediction_data(
             try:
                 ui, uj = u.index(c, n)
             except ValueError as e:
-                raise ValueError(f"uncertainty: {e}") from None
+                raise with_context(e, "uncertainty", InvalidValueError) from None
             g_su[i, j] = u.gamma_rel_su[ui, uj]
             p_su[i, j] = u.phase_su_deg[ui, uj]
     order = np.argsort(u.d0)

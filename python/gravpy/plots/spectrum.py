@@ -14,6 +14,7 @@ from .._engine.setups import Setup, paper_setup
 from ..analysis.paper import spectrum as paper_spectrum
 from ._configs import check_configs
 from .style import GREY, OKABE_ITO, Style, new_figure, subplot_axes
+from ..errors import OutOfRangeError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -84,7 +85,7 @@ def spectrum_data(
     s = setup if setup is not None else paper_setup()
     check_configs(s, [config], [])
     if isinstance(max_harmonic, bool) or not isinstance(max_harmonic, int) or max_harmonic < 1:
-        raise ValueError(f"max_harmonic = {max_harmonic!r} is not allowed: it must be an integer >= 1")
+        raise OutOfRangeError(f"max_harmonic = {max_harmonic!r} is not allowed: it must be an integer >= 1")
     lines = paper_spectrum(s, d0, config, max_harmonic=max_harmonic, resolution=resolution,
                            threads=threads)
     return SpectrumData(

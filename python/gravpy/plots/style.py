@@ -16,6 +16,7 @@ from .._engine.arguments import checked
 from .._gravpy import __version__
 from .._optional import require
 from ..io.files import atomic_path
+from ..errors import InvalidValueError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -164,9 +165,9 @@ def save_figure(fig: "Figure", path: Union[str, Path], *, dpi: int = 300) -> Pat
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix not in _SAVE_SUFFIXES:
-        raise ValueError(f"path = {str(p)!r} is not allowed: it must end in .png, .pdf or .svg")
+        raise InvalidValueError(f"path = {str(p)!r} is not allowed: it must end in .png, .pdf or .svg")
     if p.parent and not p.parent.exists():
-        raise ValueError(f"path = {str(p)!r}: the directory {str(p.parent)!r} does not exist")
+        raise InvalidValueError(f"path = {str(p)!r}: the directory {str(p.parent)!r} does not exist")
     matplotlib = require_matplotlib()
     metadata: dict[str, Any] = {"Creator": f"gravpy {__version__}"} if suffix != ".svg" else {}
     # Fixed timestamps: the same figure gives the same file (the committed docs figures).

@@ -25,6 +25,7 @@ from ..._engine.limits import MAX_TIME_STEPS
 from ... import _gravpy
 from ..._engine.setups import Setup, paper_setup
 from ._checks import checked_integer, checked_real
+from ...errors import InvalidValueError, MissingValueError, OutOfRangeError, TooLargeError
 
 __all__ = [
     "NoiseKind",
@@ -46,7 +47,7 @@ def _oscillator(setup: Setup, quality_factor: Optional[float]) -> tuple[float, f
     props = _gravpy.detector_properties(setup.to_dict())
     q = setup.detector.quality_factor if quality_factor is None else checked_real("quality_factor", quality_factor)
     if not q > 0.5:
-        raise ValueError(f"quality_factor = {q} is not allowed: it must be > 0.5 (underdamped)")
+        raise OutOfRangeError(f"quality_factor = {q} is not allowed: it must be > 0.5 (underdamped)")
     return float(props["angular_frequency"]), float(q), float(props["modal_mass"])
 
 
@@ -99,7 +100,7 @@ def phase_transfer(
     w0, q, _ = _oscillator(setup if setup is not None else paper_setup(), quality_factor)
     f = np.asarray(frequency, dtype=np.float64)
     if not np.all(np.isfinite(f)):
-        raise ValueError("frequency must be finite (Hz)")
+        raise OutOfRangeError("frequency must be finite (Hz)")
     h = _gravpy.phase_transfer(np.ascontiguousarray(2.0 * np.pi * f.ravel()), w0, q)
     return np.asarray(h).reshape(f.shape)
 
@@ -299,24 +300,24 @@ def simulate_jitter(
     w0, q, m = _oscillator(s, quality_factor)
     tau = 2.0 * q / w0
     if noise not in _NOISE_KINDS:
-        raise ValueError(f"noise = {noise!r} is not allowed: it must be one of {', '.join(_NOISE_KINDS)}")
+        raise InvalidValueError(f"noise = {noise!r} is not allowed: it must be one of {', '.join(_NOISE_KINDS)}")
     n = checked_integer("harmonic", harmonic, 1)
     rms = math.radians(checked_real("rms_deg", rms_deg, positive=True, allow_zero=True)) * n
     parameter: Optional[float] = None
     if noise in ("lowpass", "randomwalk"):
         if correlation_time is None:
-            raise ValueError(f"correlation_time is required for noise = {noise!r} (> 0 s)")
+            raise MissingValueError(f"correlation_time is required for noise = {noise!r} (> 0 s)")
         parameter = checked_real("correlation_time", correlation_time, positive=True)
     elif noise == "sine":
         if modulation_frequency is None:
-            raise ValueError("modulation_frequency is required for noise = 'sine' (> 0 Hz)")
+            raise MissingValueError("modulation_frequency is required for noise = 'sine' (> 0 Hz)")
         parameter = checked_real("modulation_frequency", modulation_frequency, positive=True)
     dt = 2.0 * math.pi / w0 if step is None else checked_real("step", step, positive=True)
     t_settle = 5.0 * tau if settle is None else checked_real("settle", settle, positive=True, allow_zero=True)
     t_stats = 50.0 * tau if duration is None else checked_real("duration", duration, positive=True)
     steps = (t_settle + t_stats) / dt
     if not steps <= MAX_TIME_STEPS:
-        raise ValueError(
+        raise TooLargeError(
             f"jitter simulation is too large: (settle + duration) / step = {steps:.3g} time "
             f"steps, over the cap of {MAX_TIME_STEPS:.0e}; use a longer step or a shorter duration"
         )

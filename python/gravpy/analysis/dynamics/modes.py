@@ -26,6 +26,7 @@ from ..._engine.resolution import Resolution
 from ..._engine.setups import Setup, paper_setup
 from ..._engine.sweep import sweep
 from ._checks import checked_integer, checked_real
+from ...errors import InvalidValueError, ModeError, OutOfRangeError
 
 __all__ = [
     "MODE_NAMES",
@@ -161,7 +162,7 @@ class HigherModesResult:
         for m in self.modes:
             if m.name == name:
                 return m
-        raise ValueError(f"mode = {name!r} is not allowed: it must be one of {', '.join(MODE_NAMES)}")
+        raise ModeError(f"mode = {name!r} is not allowed: it must be one of {', '.join(MODE_NAMES)}")
 
     def to_dict(self) -> dict[str, Any]:
         """The CLI's ``modes --json`` keys (magnitudes and phases in degrees)."""
@@ -209,12 +210,12 @@ def _modal_inputs(
     q["bending1"] = setup.detector.quality_factor
     for name, value in (quality_factors or {}).items():
         if name not in MODE_NAMES:
-            raise ValueError(f"quality_factors[{name!r}] is not allowed: modes are {', '.join(MODE_NAMES)}")
+            raise ModeError(f"quality_factors[{name!r}] is not allowed: modes are {', '.join(MODE_NAMES)}")
         q[name] = checked_real(f"quality_factors[{name!r}]", value, positive=True)
     f: list[Optional[float]] = [None, None, None]
     for name, value in (frequencies or {}).items():
         if name not in MODE_NAMES[:3]:
-            raise ValueError(
+            raise InvalidValueError(
                 f"frequencies[{name!r}] is not allowed: only bending1, bending2, bending3 have a "
                 "prescribable frequency (the rigid-body ones follow from the springs)"
             )
@@ -273,18 +274,18 @@ def modal_response(
     values = []
     for name in forces:
         if name not in MODE_NAMES:
-            raise ValueError(f"forces[{name!r}] is not allowed: modes are {', '.join(MODE_NAMES)}")
+            raise ModeError(f"forces[{name!r}] is not allowed: modes are {', '.join(MODE_NAMES)}")
     for name in MODE_NAMES:
         v = complex(forces.get(name, 0.0))
         if not (math.isfinite(v.real) and math.isfinite(v.imag)):
-            raise ValueError(f"forces[{name!r}] = {v} is not allowed: it must be finite (N)")
+            raise OutOfRangeError(f"forces[{name!r}] = {v} is not allowed: it must be finite (N)")
         values.append(v)
     length = s.detector.length
     lasers = [0.0, 0.5 * length, length] if laser_positions is None else [
         checked_real("laser_positions", x) for x in laser_positions
     ]
     if len(lasers) != 3:
-        raise ValueError(f"laser_positions has {len(lasers)} values: it must have exactly 3 (m)")
+        raise InvalidValueError(f"laser_positions has {len(lasers)} values: it must have exactly 3 (m)")
     springs = None if spring_positions is None else [checked_real("spring_positions", x) for x in spring_positions]
     raw = _gravpy.modal_response(
         s.to_dict(),
@@ -382,7 +383,7 @@ def higher_modes(
         r = sweep(s, [d0], configs=[config], harmonics=[n], resolution=resolution, threads=threads, mode=name)
         forces[name] = 2.0 * complex(r.coefficient[0, 0, 0])
     if forces.get("bending1", 1.0) == 0:
-        raise ValueError(
+        raise InvalidValueError(
             f"harmonic = {n} does not drive the first bending mode in this setup (half-turn-"
             "symmetric bodies drive even harmonics only): no bending amplitude to compare with"
         )
