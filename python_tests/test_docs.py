@@ -222,6 +222,8 @@ def test_out_is_checked_before_computing(capsys: pytest.CaptureFixture[str]) -> 
     assert main(["table2", "--out", "/no/such/dir/x.csv"]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["force", "--d0", "0.3", "--out", "x.png"]) == 2
+    assert "must end in .json, .csv or .nc" in capsys.readouterr().err  # force's result is labelled
+    assert main(["spectrum", "--out", "x.png"]) == 2
     assert "must end in .json or .csv" in capsys.readouterr().err
 
 
