@@ -3,10 +3,10 @@
 #
 # What it installs: into the Python that runs it (python3 on PATH; use a virtual environment
 # if you do not want that), the gravpy wheel it builds and the test and docs requirements
-# (pytest, hypothesis, mypy, matplotlib, dask, sphinx, myst-parser, numpydoc); under target/,
-# the packaging tools (target/dist-tools) and a throw-away environment for the installed-wheel
-# check (target/wheel-venv). Nothing is installed with cargo install, and no nightly compiler
-# flag is used. Each stage prints its name and how long it took.
+# (pytest, hypothesis, mypy, matplotlib, dask, xarray, pandas, sphinx, myst-parser, numpydoc);
+# under target/, the packaging tools (target/dist-tools) and a throw-away environment for the
+# installed-wheel check (target/wheel-venv). Nothing is installed with cargo install, and no
+# nightly compiler flag is used. Each stage prints its name and how long it took.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
