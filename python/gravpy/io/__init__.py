@@ -4,8 +4,8 @@ drawn and saved by :mod:`gravpy.plots`).
 - :mod:`.setup_file`: TOML setup files and the commented template (``gravpy setup --dump``);
 - :mod:`.sweeps`: lock-in sweep CSV files (``gravpy fit-sdof``);
 - :mod:`.measurements`: measurement CSV files (``gravpy estimate-g``);
-- :mod:`.results`: a command's results as JSON or CSV, with the version, setup and resolution
-  that produced them (``--out``);
+- :mod:`.results`: a command's results as JSON, CSV or NetCDF, with the version, setup and
+  resolution that produced them (``--out``);
 - :mod:`.tables`, :mod:`.files`: the CSV reader and the file reading/writing behind them.
 
 Modules here import :mod:`gravpy._engine` and :mod:`gravpy.analysis` (the data they read and
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .measurements import read_measurements_csv, write_measurements_csv
-    from .results import provenance, write_results
+    from .results import provenance, write_netcdf, write_results
     from .setup_file import load_setup, setup_template
     from .sweeps import read_sweep_csv, write_sweep_csv
 
@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 #: not pull in the measurement reader and with it the G estimate.
 _LAZY = {
     "read_measurements_csv": ".measurements", "write_measurements_csv": ".measurements",
-    "provenance": ".results", "write_results": ".results",
+    "provenance": ".results", "write_results": ".results", "write_netcdf": ".results",
     "load_setup": ".setup_file", "setup_template": ".setup_file",
     "read_sweep_csv": ".sweeps", "write_sweep_csv": ".sweeps",
 }
@@ -49,4 +49,5 @@ __all__ = [
     "write_measurements_csv",
     "provenance",
     "write_results",
+    "write_netcdf",
 ]
