@@ -43,7 +43,7 @@ __all__ = ["main", "build_parser"]
 #: same to a file and ``--out FILE.csv`` its first table (see :func:`gravpy.io.write_results`); a
 #: command that writes other files itself (an image, a TOML file) lists the suffixes it
 #: accepts with ``set_defaults(out_formats=(...))``. A command whose result converts to an
-#: ``xarray.Dataset`` also accepts ``--out FILE.nc`` (``out_formats=LABELLED_FORMATS``) and
+#: ``xarray.Dataset`` also accepts ``--out FILE.nc`` (``RESULT_FORMATS + NETCDF_FORMATS``) and
 #: stores that result as ``args.labelled_result``, which is written as NetCDF. They are
 #: registered in this order, which is the order of ``gravpy --help``.
 _COMMAND_MODULES = (forces, analysis, convergence, dynamics, plots, setups)
