@@ -7,7 +7,7 @@ import dataclasses
 import numbers
 import warnings
 from dataclasses import dataclass
-from typing import Any, Iterable, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -25,10 +25,14 @@ from .limits import (
 )
 from .. import _gravpy
 from .error_bar import NOISE_CONTENT, RELATIVE_WARNING, gamma_error_bar
-from ..errors import GravpyError
+from ..errors import ArgumentTypeError, GravpyError, InvalidValueError, OutOfRangeError
 from .executors import ExecutorLike, check_executor, chunked, map_chunks
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = ["SweepResult", "sweep", "chunked_sweep", "NumericalAccuracyWarning"]
 
@@ -103,12 +107,12 @@ class SweepResult:
         try:
             i = self.configs.index(config)
         except ValueError:
-            raise ValueError(
+            raise InvalidValueError(
                 f"config = {config!r} is not in this result: it has {list(self.configs)}"
             ) from None
         matches = np.flatnonzero(self.harmonics == harmonic)
         if matches.size == 0:
-            raise ValueError(
+            raise InvalidValueError(
                 f"harmonic = {harmonic} is not in this result: it has {self.harmonics.tolist()}"
             )
         return i, int(matches[0])
@@ -118,10 +122,10 @@ class SweepResult:
         i, j = self.index(config, harmonic)
         arrays = [f.name for f in dataclasses.fields(self) if f.name not in ("configs", "mode")]
         if name not in arrays:
-            raise ValueError(f"{name!r} is not a field of the result: use one of {', '.join(arrays)}")
+            raise InvalidValueError(f"{name!r} is not a field of the result: use one of {', '.join(arrays)}")
         values = getattr(self, name)
         if values is None:
-            raise ValueError(f"{name} is not available for mode {self.mode!r}")
+            raise InvalidValueError(f"{name} is not available for mode {self.mode!r}")
         return np.asarray(np.asarray(values)[i, j])
 
     def records(self) -> list[dict[str, Any]]:
@@ -151,6 +155,67 @@ class SweepResult:
                     rows.append(row)
         return rows
 
+    def to_xarray(self, *, split_complex: bool = False) -> "xarray.Dataset":
+        """The result as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Complex phasors stay complex (``coefficient``, ``gamma``, ``velocity``,
+        ``bar_coefficients``): they are what Eq. 2 and superposition compute with, and
+        ``abs()`` / ``numpy.angle`` give amplitude and phase; ``force_amplitude`` and
+        ``force_phase`` are there as real variables too. NetCDF has no complex type:
+        ``split_complex=True`` gives each complex variable ``x`` as ``x_real`` and ``x_imag``
+        instead, and ``to_xarray(split_complex=True).to_netcdf(path, engine="scipy")`` writes
+        it (what ``gravpy force --out result.nc`` does).
+
+        Parameters
+        ----------
+        split_complex : bool
+            Real and imaginary parts as separate float variables (for NetCDF).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``config`` (names), ``harmonic`` (n), ``d0`` (m), and for
+            ``bar_coefficients`` also ``rotor`` and ``rotor_harmonic`` (0 to angles/2).
+            Variables: ``coefficient`` (N), ``gamma`` (kg m-2), ``force_amplitude`` (N),
+            ``force_phase`` (rad), ``static_force`` (N, over config and d0),
+            ``bar_coefficients`` (N, over d0, rotor and rotor_harmonic), and where the result
+            has them ``velocity`` (m s-1), ``displacement_amplitude`` (m), ``power`` (W),
+            ``gamma_error`` and ``gamma_roundoff`` (kg m-2); each with ``units`` and
+            ``long_name`` attributes. Dataset attributes: ``gravpy_version``, ``setup`` and
+            ``resolution`` (JSON strings, as the ``meta`` of ``--json``) and ``detector_mode``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        ds = labelled.sweep_dataset(self)
+        return labelled.split_complex(ds) if split_complex else ds
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The result as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per (configuration, harmonic, distance), the columns of :meth:`records`
+            (those of ``gravpy force --out FILE.csv``: ``config``, ``harmonic``, ``d0`` in m,
+            ``force_amplitude`` in N, ``force_phase_deg``, ``gamma_abs`` in kg/m^2,
+            ``gamma_phase_deg``, ...); ``DataFrame.attrs`` holds the provenance of
+            :meth:`to_xarray`.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.dataframe(self.records(), labelled.provenance_attrs(
+            self.setup, self.resolution, detector_mode=self.mode))
+
 
 def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
     check_count("d0 (distances)", sized_count(d0), MAX_D0_COUNT)
@@ -160,9 +225,9 @@ def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
             raise TypeError
         arr = np.atleast_1d(np.asarray(raw, dtype=np.float64))
     except (TypeError, ValueError):
-        raise ValueError(f"d0 = {d0!r} is not allowed: it must be real distances in m") from None
+        raise InvalidValueError(f"d0 = {d0!r} is not allowed: it must be real distances in m") from None
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
+        raise InvalidValueError(f"d0 must be a number or a non-empty 1-D sequence of m, got shape {arr.shape}")
     check_count("d0 (distances)", arr.size, MAX_D0_COUNT)
     return np.ascontiguousarray(arr)
 
@@ -253,9 +318,9 @@ def sweep(
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
     if not isinstance(setup, Setup):
-        raise ValueError(f"setup must be a gravpy.Setup, got {type(setup).__name__}")
+        raise ArgumentTypeError(f"setup must be a gravpy.Setup, got {type(setup).__name__}")
     if not isinstance(resolution, Resolution):
-        raise ValueError(f"resolution must be a gravpy.Resolution, got {type(resolution).__name__}")
+        raise ArgumentTypeError(f"resolution must be a gravpy.Resolution, got {type(resolution).__name__}")
     distances = _as_distances(d0)
     names = list(configs) if configs is not None else setup.configuration_names()
     if isinstance(harmonics, int):  # numpy integers are ints by now (@checked)
@@ -266,14 +331,14 @@ def sweep(
     harmonic_list: list[int] = []
     for n in harmonics:
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < n < 2**31:
-            raise ValueError(
+            raise OutOfRangeError(
                 f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
                 f"{resolution.angles // 2} (half the angle samples)"
             )
         harmonic_list.append(int(n))
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
                                 or not 0 < threads <= 1024):
-        raise ValueError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
+        raise OutOfRangeError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
     # The extension takes unsigned integers: catch negative values here, where they still
     # give a ValueError naming the argument instead of an OverflowError.
     for n in harmonic_list:
@@ -492,7 +557,7 @@ def chunked_sweep(
         )
     check_executor(executor)
     if distances.ndim != 1 or distances.size == 0:
-        raise ValueError(
+        raise InvalidValueError(
             f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}"
         )
     ranges = chunked(int(distances.size), chunk_size)

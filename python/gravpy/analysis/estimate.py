@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Literal, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -39,6 +39,18 @@ from .sdof import SdofFit, SweepData, fit_sdof, synthetic_sweep
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
 from .uncertainty import UncertaintyResult, two_bar_configurations
+from ..errors import (
+    ConfigurationError,
+    InvalidValueError,
+    MissingValueError,
+    NumericalError,
+    OutOfRangeError,
+    TooLargeError,
+)
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = [
     "Measurement",
@@ -103,22 +115,22 @@ class Measurement:
     def __post_init__(self) -> None:
         check_fields(self)
         if isinstance(self.harmonic, bool) or int(self.harmonic) != self.harmonic or self.harmonic < 1:
-            raise ValueError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
+            raise OutOfRangeError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
         object.__setattr__(self, "harmonic", int(self.harmonic))
         positive = ("d0", "amplitude", "q", "f0_hz")
         non_negative = ("amplitude_su", "q_su", "f0_hz_su", "d0_su")
         for name in positive + non_negative + ("phase_deg",):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite number")
+                raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be a finite number")
         for name in positive:
             if getattr(self, name) <= 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
+                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
         for name in non_negative:
             if getattr(self, name) < 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
+                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
         if not -1.0 <= self.amplitude_q_corr <= 1.0:
-            raise ValueError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
+            raise OutOfRangeError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
 
     @classmethod
     def from_fit(
@@ -174,13 +186,13 @@ class GammaModel:
     ) -> "GammaModel":
         """Compute Gamma on ``grid`` (m) for the configurations and harmonics."""
         if interpolation not in ("local", "global", "exact"):
-            raise ValueError(f"interpolation = {interpolation!r} is not allowed: use 'local', 'global' or 'exact'")
+            raise InvalidValueError(f"interpolation = {interpolation!r} is not allowed: use 'local', 'global' or 'exact'")
         s = setup if setup is not None else paper_setup()
         r = resolution if resolution is not None else Resolution.default()
         check_count("grid (Gamma grid distances)", sized_count(grid), MAX_D0_COUNT)
         g = np.unique(np.asarray(grid, dtype=np.float64))
         if g.size < 3:
-            raise ValueError("the Gamma grid needs at least 3 distances")
+            raise InvalidValueError("the Gamma grid needs at least 3 distances")
         result = sweep(s, g, configs=configs, harmonics=harmonics, resolution=r, threads=threads, progress=progress)
         return cls(s, r, tuple(configs), tuple(int(n) for n in harmonics), g, result.gamma, interpolation, threads)
 
@@ -188,9 +200,9 @@ class GammaModel:
         try:
             i = self.configs.index(config)
         except ValueError:
-            raise ValueError(f"config = {config!r} is not in the model: it has {list(self.configs)}") from None
+            raise InvalidValueError(f"config = {config!r} is not in the model: it has {list(self.configs)}") from None
         if harmonic not in self.harmonics:
-            raise ValueError(f"harmonic = {harmonic} is not in the model: it has {list(self.harmonics)}")
+            raise InvalidValueError(f"harmonic = {harmonic} is not in the model: it has {list(self.harmonics)}")
         return np.asarray(self.gamma[i, self.harmonics.index(harmonic)])
 
     def at(self, config: str, harmonic: int, d0: float) -> tuple[complex, float]:
@@ -198,7 +210,7 @@ class GammaModel:
         row = self._row(config, harmonic)
         x = self.grid
         if not x[0] <= d0 <= x[-1]:
-            raise ValueError(
+            raise OutOfRangeError(
                 f"d0 = {d0} m is outside the model grid {x[0]}..{x[-1]} m: extend the grid"
             )
         # |Gamma| = 0 (an undriven harmonic) gives -inf here and is refused by the caller.
@@ -286,6 +298,10 @@ class GEstimate:
     relative_spread : float
         Standard deviation of the single values relative to the mean.
     values : tuple of GValue
+    reference : float
+        The G the deviation is reported against (CODATA 2018), m^3 kg^-1 s^-2.
+    setup, resolution : Setup and Resolution, or None
+        What the model Gamma was computed with (``None`` in estimates built by hand).
     """
 
     g: float
@@ -297,6 +313,8 @@ class GEstimate:
     relative_spread: float
     values: tuple[GValue, ...]
     reference: float = 6.67430e-11
+    setup: Optional[Setup] = None
+    resolution: Optional[Resolution] = None
 
     @property
     def band(self) -> tuple[float, float]:
@@ -323,6 +341,48 @@ class GEstimate:
             "measurements": [v.to_dict() for v in self.values],
         }
 
+    def to_xarray(self) -> "xarray.Dataset":
+        """The estimate as a labelled ``xarray.Dataset`` (needs the ``xarray`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimension ``measurement`` with coordinates ``label``, ``config``, ``harmonic``
+            and ``d0`` (m); per measurement ``g_single`` (m3 kg-1 s-2), the phase difference,
+            the model Gamma as amplitude and phase, the exponent, the relative uncertainties
+            and the fitted ``amplitude``, ``q`` and ``f0_hz``; scalars ``g``, ``g_su_*``,
+            ``k``, ``band_low``, ``band_high``, ... (the keys of :meth:`to_dict`). Each with
+            ``units`` and ``long_name``; attributes ``gravpy_version``, ``setup`` and
+            ``resolution`` (JSON) and ``reference_g``.
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        """
+        from . import labelled
+
+        return labelled.estimate_dataset(self)
+
+    def to_dataframe(self) -> "pandas.DataFrame":
+        """The single values as a tidy ``pandas.DataFrame`` (needs the ``pandas`` extra).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per measurement, the columns of ``gravpy estimate-g --out FILE.csv``
+            (``g`` there is the measurement's own G); ``DataFrame.attrs`` holds the provenance
+            and the combined values (``g``, ``g_su``, ``band_low``, ...).
+
+        Raises
+        ------
+        gravpy._optional.MissingDependencyError
+            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+        """
+        from . import labelled
+
+        return labelled.estimate_dataframe(self)
+
 
 def _gamma_su_lookup(
     source: Union[float, UncertaintyResult], config: str, harmonic: int, d0: float
@@ -332,7 +392,7 @@ def _gamma_su_lookup(
         return float(np.interp(d0, source.d0, source.gamma_rel_su[i, j]))
     value = float(source)
     if not (math.isfinite(value) and value >= 0):
-        raise ValueError(f"gamma_rel_su = {source!r} is not allowed: it must be finite and >= 0")
+        raise OutOfRangeError(f"gamma_rel_su = {source!r} is not allowed: it must be finite and >= 0")
     return value
 
 
@@ -349,7 +409,7 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
     stop = math.ceil(hi / step - 1e-9) * step
     count = max(int(round((stop - start) / step)) + 1, 3)
     if count > MAX_GAMMA_GRID:
-        raise ValueError(
+        raise TooLargeError(
             f"d0 = {lo:g}..{hi:g} m: the Gamma grid in {1e3 * step:g} mm steps over the measured "
             f"distances would have {count} distances, over the cap of {MAX_GAMMA_GRID}; check "
             "the d0 column (m), pass grid= or use interpolation='exact'"
@@ -393,14 +453,14 @@ def estimate_g(
         Coverage factor of the band (1.96: 95 %).
     """
     if not measurements:
-        raise ValueError("measurements must not be empty")
+        raise MissingValueError("measurements must not be empty")
     if not (math.isfinite(k) and k > 0):
-        raise ValueError(f"k = {k!r} is not allowed: it must be finite and > 0")
+        raise OutOfRangeError(f"k = {k!r} is not allowed: it must be finite and > 0")
     s = setup if setup is not None else paper_setup()
     allowed = s.configuration_names()
     for i, m in enumerate(measurements):
         if m.config not in allowed:
-            raise ValueError(f"measurement {i + 1}: config = {m.config!r} is not allowed: this setup has {allowed}")
+            raise ConfigurationError(f"measurement {i + 1}: config = {m.config!r} is not allowed: this setup has {allowed}")
         s.check_distance(m.d0)
     configs = sorted({m.config for m in measurements}, key=allowed.index)
     harmonics = sorted({m.harmonic for m in measurements})
@@ -415,7 +475,7 @@ def estimate_g(
     for m in measurements:
         gamma, a = model.at(m.config, m.harmonic, m.d0)
         if not (abs(gamma) > 0 and math.isfinite(abs(gamma))):
-            raise ValueError(
+            raise NumericalError(
                 f"measurement {m.config} n = {m.harmonic} at d0 = {m.d0} m: the model's Gamma is "
                 f"{abs(gamma)} there (symmetric bars drive even harmonics only), so G cannot be "
                 "estimated from it"
@@ -439,7 +499,7 @@ def estimate_g(
     g = np.array([v.g for v in values])
     sigma = np.array([v.statistical for v in values]) * g
     if np.any(sigma <= 0):
-        raise ValueError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
+        raise OutOfRangeError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
     w = 1.0 / sigma**2
     mean = float(np.sum(w * g) / np.sum(w))
     stat = float(1.0 / math.sqrt(np.sum(w)))
@@ -453,6 +513,7 @@ def estimate_g(
     return GEstimate(
         g=mean, statistical=stat, systematic=systematic, combined=math.hypot(stat, systematic),
         k=k, chi2_reduced=chi2, relative_spread=spread, values=tuple(values),
+        setup=s, resolution=model.resolution,
     )
 
 
@@ -496,7 +557,7 @@ def synthetic_campaign(
     at each d0.
     """
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100_000:
-        raise ValueError(f"n = {n!r} is not allowed: it must be an integer from 1 to 100000")
+        raise OutOfRangeError(f"n = {n!r} is not allowed: it must be an integer from 1 to 100000")
     s = setup if setup is not None else paper_setup()
     names = list(configs) if configs is not None else two_bar_configurations(s)
     hs = [int(h) for h in harmonics]

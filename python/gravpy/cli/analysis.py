@@ -23,8 +23,10 @@ from ..analysis.sdof import MIN_R2, fit_sdof
 from ..analysis.uncertainty import MEASURED_D0, model_uncertainty, qmc_resolution
 from ..io.measurements import read_measurements_csv
 from ..io.sweeps import read_sweep_csv
+from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 from ..analysis.estimate import COVERAGE_K
 from ..analysis.sdof import MIN_R2
+from ..errors import InputFileError, OutOfRangeError, with_context
 
 # The modules behind each command are imported when it runs, so that the start-up of the CLI
 # (and of `gravpy table2`) does not pay for them.
@@ -43,7 +45,8 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "propagates the same inputs to first order (GUM): sensitivity coefficients by central "
         "differences, 2 model runs per input, and prints the per-input contribution table.",
     )
-    u.set_defaults(run=_run_uncertainty, check_dependencies=_needs_dask)
+    u.set_defaults(run=_run_uncertainty, check_dependencies=_needs_dask,
+                   out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     u.add_argument("--method", choices=["qmc", "linear"], default="qmc",
                    help="qmc: Sobol quasi-Monte Carlo; linear: first-order GUM propagation (default: %(default)s)")
     u.add_argument("--samples", type=int, default=2048, metavar="N", help="Sobol points, a power of two (default: %(default)s)")
@@ -95,7 +98,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "harmonic, d0, amplitude, phase_deg, q, f0_hz, amplitude_su, q_su, f0_hz_su "
         "[, phase_deg_su, d0_su, amplitude_q_corr, label].",
     )
-    e.set_defaults(run=_run_estimate_g)
+    e.set_defaults(run=_run_estimate_g, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     e.add_argument("file", metavar="FILE", help="measurement CSV")
     e.add_argument("--interpolation", choices=["local", "global", "exact"], default="local",
                    help="Gamma at each d0: local power law between grid points, the paper's single power-law fit, or exact (default: %(default)s)")
@@ -112,7 +115,7 @@ def _needs_dask(args: argparse.Namespace) -> None:
 def _open_executor(args: argparse.Namespace, stack: ExitStack) -> ExecutorLike:
     if args.workers is not None:
         if args.workers < 1:
-            raise ValueError(f"--workers = {args.workers} is not allowed: it must be at least 1")
+            raise OutOfRangeError(f"--workers = {args.workers} is not allowed: it must be at least 1")
         import concurrent.futures
         import multiprocessing
 
@@ -144,6 +147,7 @@ def _run_uncertainty(args: argparse.Namespace, setup: Setup, res: Resolution, pr
             samples=args.samples, seed=args.seed, resolution=resolution, executor=executor,
             chunk_size=args.chunk_size, threads=args.threads, progress=progress,
         )
+    args.labelled_result = result  # --out FILE.nc
     rows = result.records()
     top_abs, top_phase = result.maximum("abs"), result.maximum("phase")
     out: dict[str, Any] = {
@@ -188,6 +192,7 @@ def _run_linear_uncertainty(args: argparse.Namespace, setup: Setup, resolution: 
 
     result = linear_uncertainty(setup, d0, configs=args.config, harmonics=args.harmonic or [2, 4],
                                 resolution=resolution, threads=args.threads)
+    args.labelled_result = result  # --out FILE.nc
     rows = result.records()
     top_abs, top_phase = result.maximum("abs"), result.maximum("phase")
     tables = {q: result.contribution_table(top["config"], top["harmonic"], top["d0"])
@@ -252,12 +257,12 @@ def _run_fit_sdof(args: argparse.Namespace, setup: Setup, res: Resolution, progr
     from ..io.sweeps import read_sweep_csv
 
     if not (math.isfinite(args.min_r2) and 0 <= args.min_r2 <= 1):
-        raise ValueError(f"--min-r2 = {args.min_r2} is not allowed: it must be from 0 to 1")
+        raise OutOfRangeError(f"--min-r2 = {args.min_r2} is not allowed: it must be from 0 to 1")
     data = read_sweep_csv(args.file)
     try:
         fit = fit_sdof(data, min_r2=args.min_r2)
     except ValueError as e:  # numpy.linalg.LinAlgError too: name the file it came from
-        raise ValueError(f"{args.file}: the SDOF fit failed: {e}") from None
+        raise with_context(e, f"{args.file}: the SDOF fit failed", InputFileError) from None
     out = fit.to_dict()
     out["file"] = args.file
     if not args.json:
@@ -286,6 +291,7 @@ def _run_estimate_g(args: argparse.Namespace, setup: Setup, res: Resolution, pro
         measurements, setup, interpolation=args.interpolation, resolution=res,
         gamma_rel_su=args.gamma_su, k=args.k, threads=args.threads, progress=progress,
     )
+    args.labelled_result = est  # --out FILE.nc
     out = est.to_dict()
     out["file"] = args.file
     if not args.json:
