@@ -43,7 +43,9 @@ def _check(d0: FloatArray, y: FloatArray) -> None:
         )
     if not (np.all(np.isfinite(d0)) and np.all(d0 > 0)):
         raise OutOfRangeError("d0 must be finite and > 0 m")
-    if np.unique(d0).size < 3:
+    # Distinct values counted on the sorted array: np.unique would import numpy.ma (a
+    # noticeable share of `gravpy table2`'s start-up) for its masked-array check.
+    if np.count_nonzero(np.diff(np.sort(d0))) + 1 < 3:
         raise InvalidValueError("d0 must hold at least 3 different distances for a power-law fit")
     if not (np.all(np.isfinite(y)) and np.all(y > 0)):
         raise OutOfRangeError("values must be finite and > 0 for a power-law fit")

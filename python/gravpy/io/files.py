@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import secrets
 from pathlib import Path
 from typing import Iterator, Optional, Sequence, Union
 from ..errors import GravpyError, InputFileError
@@ -91,7 +90,7 @@ def atomic_path(path: PathLike, *, what: str = "--out") -> Iterator[Path]:
     target = Path(path)
     if target.is_dir():
         raise GravpyError(f"{what} {path}: is a folder, not a file")
-    tmp = target.with_name(f".{target.stem}.{secrets.token_hex(4)}.tmp{target.suffix}")
+    tmp = target.with_name(f".{target.stem}.{os.urandom(4).hex()}.tmp{target.suffix}")
     try:
         # O_EXCL: never follow or reuse an existing entry; 0o666 & ~umask as open() would.
         os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))

@@ -165,6 +165,46 @@ mod grid {
         assert_eq!(flat[9 + 3], sweep.coefficients[0][1][3]);
         assert_eq!(flat[18 + 5], sweep.coefficients[1][0][5]);
     }
+
+    #[test]
+    fn a_sweep_built_from_coefficients_answers_as_the_computed_one() {
+        let setup = Setup::paper();
+        let mode = Mode::named("bending1", &setup.detector).unwrap();
+        let (_, computed) = sweep(&mode, &[0.3, 0.4]);
+        assert_eq!(computed.setup(), &setup);
+        let rebuilt = Sweep::new(
+            setup.clone(),
+            computed.distances.clone(),
+            computed.coefficients.clone(),
+            computed.angles,
+        )
+        .unwrap();
+        assert_eq!(rebuilt, computed);
+        let config = Configuration::parse("CW-CCW", &setup).unwrap();
+        assert_eq!(
+            rebuilt.response(&config, 1, 2).unwrap(),
+            computed.response(&config, 1, 2).unwrap()
+        );
+        // Shapes that do not fit the setup or the angle count are refused, naming the field.
+        let c = &computed.coefficients;
+        let one_rotor = vec![vec![c[0][0].clone()], vec![c[1][0].clone()]];
+        let short = vec![
+            vec![c[0][0][..5].to_vec(), c[0][1][..5].to_vec()],
+            c[1].clone(),
+        ];
+        for (distances, coefficients) in [
+            (vec![0.3], c.clone()),
+            (vec![0.3, 0.4], one_rotor),
+            (vec![0.3, 0.4], short),
+        ] {
+            let err =
+                Sweep::new(setup.clone(), distances, coefficients, computed.angles).unwrap_err();
+            assert!(
+                matches!(err, Error::Invalid { ref field, .. } if field == "coefficients"),
+                "{err}"
+            );
+        }
+    }
 }
 
 mod power_and_field {
