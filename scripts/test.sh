@@ -29,7 +29,7 @@ docs_out="target/docs-html"
 stage "cargo fmt --check"
 cargo fmt --all --check
 
-stage "cargo clippy -D warnings"
+stage "cargo clippy -D warnings (every target: library, tests, examples, benchmarks)"
 cargo clippy --workspace --all-targets -- -D warnings
 
 stage "cargo test --release (physics at full size, the fuzz corpus replayed, doctests)"
@@ -38,8 +38,8 @@ cargo test --workspace --release
 stage "gravkernel without its default features (no rayon, no serde): unit tests"
 cargo test --release --quiet -p gravkernel --no-default-features --lib
 
-stage "cargo bench --no-run"
-cargo bench --workspace --no-run
+# The benchmarks are not linked here: clippy --all-targets above type-checks them, and
+# linking them with LTO cost about 110 s of a first run for nothing the checks do not see.
 
 stage "cargo doc (no warnings)"
 RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
