@@ -57,6 +57,27 @@ fn series_and_direct_evaluation_agree_to_1e_12_of_the_peak_at_256_angles() {
 }
 
 #[test]
+fn the_default_64_angle_series_is_good_to_about_1e_5_of_the_peak_between_samples() {
+    // What the RotorSeries docs promise: between the samples the series misses the harmonics
+    // above N/2, about 1e-5 of the peak for the paper's bars at 0.3 m with 64 angles.
+    let setup = Setup::paper();
+    let engine = Engine::new(setup, Resolution::converged()).unwrap();
+    let d0 = 0.3;
+    let series = engine.rotor_series(d0).unwrap();
+    let mut worst: f64 = 0.0;
+    for j in 0..128 {
+        let phi = TAU * (j as f64 + 0.5) / 128.0;
+        let direct = engine.modal_forces(d0, &vec![phi; series.len()]).unwrap();
+        for (k, s) in series.iter().enumerate() {
+            let peak = s.coefficients().iter().map(|c| 2.0 * c.norm()).sum::<f64>();
+            worst = worst.max((s.eval(phi) - direct[k]).abs() / peak);
+        }
+    }
+    println!("series vs direct, 64 angles: worst {worst:.2e} of the peak");
+    assert!(worst > 1e-7 && worst < 1e-4, "{worst:e}");
+}
+
+#[test]
 fn fft_of_modal_forces_over_a_turn_reproduces_bar_coefficients() {
     let engine = Engine::new(asymmetric_setup(), Resolution::converged()).unwrap();
     let (d0, n) = (0.35, engine.resolution().angles);

@@ -12,8 +12,9 @@
 //!
 //! `cargo run --release -p gravkernel --example time_domain`
 
+use gravkernel::dynamics::rand_core::SeedableRng;
+use gravkernel::dynamics::{uniform, Xoshiro256StarStar};
 use gravkernel::{Complex64, Configuration, Engine, Resolution, RotorSeries, Setup};
-use rand_xoshiro::rand_core::{Rng, SeedableRng};
 use std::f64::consts::TAU;
 use std::process::ExitCode;
 
@@ -219,13 +220,14 @@ fn run() -> gravkernel::Result<bool> {
     // 4. Speed jitter: a sum of eight random slow modulations of 5e-4 relative amplitude each;
     // there is no steady state, so only the peak displacement is compared with the steady
     // amplitude (within a few per cent: the jitter lowers it, the other harmonics add a little).
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
+    let mut rng = Xoshiro256StarStar::seed_from_u64(7);
     let terms: Vec<(f64, f64, f64)> = (0..8)
         .map(|_| {
-            let u = |r: &mut rand_xoshiro::Xoshiro256PlusPlus| {
-                (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-            };
-            (5e-4 * omega, 0.5 + 4.0 * u(&mut rng), TAU * u(&mut rng))
+            (
+                5e-4 * omega,
+                0.5 + 4.0 * uniform(&mut rng),
+                TAU * uniform(&mut rng),
+            )
         })
         .collect();
     let jitter = move |t: f64| {

@@ -27,6 +27,10 @@ pub const MAX_DETECTOR_NODES: usize = 5_000_000;
 /// Most point-pair interactions per bar and distance (bar points x detector nodes x angle
 /// samples, about an hour of work on a laptop): a hard cap, beyond what [`Budget`] lifts.
 pub const MAX_INTERACTIONS_PER_DISTANCE: f64 = 1e13;
+/// Largest distance d0, m. Far beyond any laboratory (and beyond where round-off leaves a
+/// harmonic above noise, which the error bar reports), but far below where the squared
+/// distances of the kernel would overflow (about 1e154 m).
+pub const MAX_D0: f64 = 1e7;
 /// Most Gauss-Legendre points per cell.
 pub const MAX_ORDER: usize = 64;
 /// Most cells along one axis of a rule.

@@ -99,7 +99,7 @@ fn grid_dict<'py>(
     };
     let out = PyDict::new(py);
     let shape = [
-        sweep.distances.len(),
+        sweep.distances().len(),
         engine.setup().rotor_count(),
         engine.harmonics(),
     ];

@@ -44,7 +44,7 @@ pub use modal::{
     first_mode_nodes, modal_report, ModalModel, ModalReport, ModalResponse, ModalSpec, NaturalMode,
     MODE_NAMES, PAPER_PENDULUM_FREQUENCY, PAPER_QUALITY_FACTORS,
 };
-pub use noise::{uniform, NormalSampler, PhaseNoise, Xoshiro256StarStar};
+pub use noise::{rand_core, uniform, NormalSampler, PhaseNoise, Xoshiro256StarStar};
 pub use oscillator::{phase_transfer, phase_transfer_curve, Oscillator};
 
 #[cfg(test)]

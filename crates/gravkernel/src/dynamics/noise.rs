@@ -5,6 +5,9 @@ use crate::error::{check_positive, Error, Result};
 use rand_xoshiro::rand_core::{Rng, SeedableRng};
 use std::f64::consts::TAU;
 
+/// The traits the generator is seeded and drawn through (`SeedableRng::seed_from_u64`,
+/// `Rng`), so that a caller needs no dependency of its own on `rand_core`.
+pub use rand_xoshiro::rand_core;
 /// The xoshiro256** generator of Blackman and Vigna (2018) from `rand_xoshiro`, seeded
 /// through SplitMix64 by `SeedableRng::seed_from_u64`: small, fast, statistically strong
 /// (passes BigCrush) and fully deterministic for a seed, so a jitter simulation is

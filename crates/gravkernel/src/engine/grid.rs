@@ -98,10 +98,10 @@ impl SweepGrid {
     pub fn responses(&self, sweep: &Sweep, mode: &Mode) -> Result<ResponseGrid> {
         let setup = sweep.setup();
         let nd = self.distances.len();
-        if sweep.distances != self.distances {
+        if sweep.distances() != self.distances.as_slice() {
             return Err(Error::OutOfRange {
                 field: "sweep".into(),
-                value: sweep.distances.len() as f64,
+                value: sweep.distances().len() as f64,
                 allowed: format!("a sweep over the grid's {nd} distance(s)"),
             });
         }

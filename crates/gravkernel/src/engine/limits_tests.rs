@@ -138,7 +138,7 @@ fn the_nyquist_harmonic_is_refused_everywhere_naming_harmonic_and_angles() {
     let sweep = engine.sweep(&[0.3]).unwrap();
     let config = Configuration::parse_for_rotors("CCW-CW", 2).unwrap();
     // The coefficient is stored (the FFT's last bin) but no response is made from it.
-    assert_eq!(sweep.coefficients[0][0].len(), 9);
+    assert_eq!(sweep.coefficients()[0][0].len(), 9);
     let err = sweep.response(&config, 0, 8).unwrap_err().to_string();
     assert!(err.starts_with("harmonic = 8 is not allowed"), "{err}");
     assert!(

@@ -122,7 +122,9 @@ impl Engine {
 
     /// Each rotor's modal force over the absolute angle of [`Engine::modal_forces`] as a
     /// Fourier series, from the resolution's angle samples at `d0`: every harmonic up to N/2,
-    /// the Nyquist term weighted once.
+    /// the Nyquist term weighted once. Exact at the sample angles; in between, the harmonics
+    /// above N/2 are missing (about 1e-5 of the peak at the default 64 angles for the paper's
+    /// bars, 1e-12 at 256: see [`RotorSeries`]).
     pub fn rotor_series(&self, d0: f64) -> Result<Vec<RotorSeries>> {
         self.rotor_series_cancellable(d0, &AtomicBool::new(false))
     }

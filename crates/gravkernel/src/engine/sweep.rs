@@ -49,19 +49,18 @@ pub(super) const CLOSED_FORM_COST: usize = 16;
 const CLOSED_FORM_PIECE: usize = TASK_INTERACTIONS / CLOSED_FORM_COST;
 
 /// Per-bar coefficients over a set of distances, with the setup they were computed from (so
-/// that configurations and responses need nothing more).
+/// that configurations and responses need nothing more). Its fields are read through
+/// accessors: [`Sweep::new`] checks that they fit together, and nothing changes them after.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
     /// The setup: phase offsets, detector and G for [`Sweep::response`].
     setup: Setup,
     /// Distances d0, m.
-    pub distances: Vec<f64>,
-    /// `coefficients[i][k][n]`: distance i, bar k, harmonic n = 0 ..= angles/2, over the bar's
-    /// own angle (before the 90 deg start and the phase offset), N.
-    pub coefficients: Vec<Vec<Vec<Complex64>>>,
-    /// Angle samples per turn the coefficients come from: harmonics n with 2 n < angles are
-    /// resolved (the Nyquist harmonic n = angles / 2 is not).
-    pub angles: usize,
+    distances: Vec<f64>,
+    /// `coefficients[i][k][n]`: distance i, rotor k, harmonic n = 0 ..= angles/2.
+    coefficients: Vec<Vec<Vec<Complex64>>>,
+    /// Angle samples per turn the coefficients come from.
+    angles: usize,
 }
 
 /// Largest harmonic resolved by `angles` samples per turn: the highest below the Nyquist
@@ -441,6 +440,21 @@ impl Sweep {
             field: field.into(),
             reason,
         };
+        crate::error::check_count("angles", angles, 2, crate::limits::MAX_ANGLES)?;
+        for &d0 in &distances {
+            crate::error::check_positive("distances", d0, "m")?;
+        }
+        if let Some(c) = coefficients
+            .iter()
+            .flatten()
+            .flatten()
+            .find(|c| !c.is_finite())
+        {
+            return Err(invalid(
+                "coefficients",
+                format!("{c} is not finite: every coefficient must be"),
+            ));
+        }
         if coefficients.len() != distances.len() {
             return Err(invalid(
                 "coefficients",
@@ -484,6 +498,23 @@ impl Sweep {
     /// The setup the sweep was computed for.
     pub fn setup(&self) -> &Setup {
         &self.setup
+    }
+
+    /// Distances d0, m.
+    pub fn distances(&self) -> &[f64] {
+        &self.distances
+    }
+
+    /// `coefficients()[i][k][n]`: distance i, rotor k, harmonic n = 0 ..= angles/2, over the
+    /// rotor's own angle (before the 90 deg start and the phase offset), N.
+    pub fn coefficients(&self) -> &[Vec<Vec<Complex64>>] {
+        &self.coefficients
+    }
+
+    /// Angle samples per turn the coefficients come from: harmonics n with 2 n < angles are
+    /// resolved (the Nyquist harmonic n = angles / 2 is not).
+    pub fn angles(&self) -> usize {
+        self.angles
     }
 
     /// The per-rotor coefficients flattened in row-major order over (distance, rotor,

@@ -96,7 +96,7 @@ mod grid {
         }
         // The static pull of a single bar is the n = 0 coefficient of that bar alone.
         let single = out.static_force[3];
-        assert_eq!(single, sweep.coefficients[0][0][0].re);
+        assert_eq!(single, sweep.coefficients()[0][0][0].re);
         assert!(single != 0.0);
     }
 
@@ -162,8 +162,8 @@ mod grid {
         let (_, sweep) = sweep(&mode, &[0.3, 0.4]);
         let flat = sweep.flat_coefficients();
         assert_eq!(flat.len(), 2 * 2 * 9);
-        assert_eq!(flat[9 + 3], sweep.coefficients[0][1][3]);
-        assert_eq!(flat[18 + 5], sweep.coefficients[1][0][5]);
+        assert_eq!(flat[9 + 3], sweep.coefficients()[0][1][3]);
+        assert_eq!(flat[18 + 5], sweep.coefficients()[1][0][5]);
     }
 
     #[test]
@@ -174,9 +174,9 @@ mod grid {
         assert_eq!(computed.setup(), &setup);
         let rebuilt = Sweep::new(
             setup.clone(),
-            computed.distances.clone(),
-            computed.coefficients.clone(),
-            computed.angles,
+            computed.distances().to_vec(),
+            computed.coefficients().to_vec(),
+            computed.angles(),
         )
         .unwrap();
         assert_eq!(rebuilt, computed);
@@ -186,19 +186,19 @@ mod grid {
             computed.response(&config, 1, 2).unwrap()
         );
         // Shapes that do not fit the setup or the angle count are refused, naming the field.
-        let c = &computed.coefficients;
+        let c = computed.coefficients();
         let one_rotor = vec![vec![c[0][0].clone()], vec![c[1][0].clone()]];
         let short = vec![
             vec![c[0][0][..5].to_vec(), c[0][1][..5].to_vec()],
             c[1].clone(),
         ];
         for (distances, coefficients) in [
-            (vec![0.3], c.clone()),
+            (vec![0.3], c.to_vec()),
             (vec![0.3, 0.4], one_rotor),
             (vec![0.3, 0.4], short),
         ] {
             let err =
-                Sweep::new(setup.clone(), distances, coefficients, computed.angles).unwrap_err();
+                Sweep::new(setup.clone(), distances, coefficients, computed.angles()).unwrap_err();
             assert!(
                 matches!(err, Error::Invalid { ref field, .. } if field == "coefficients"),
                 "{err}"

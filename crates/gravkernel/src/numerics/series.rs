@@ -13,6 +13,13 @@ use std::sync::Arc;
 /// `phi` is the absolute angle of [`crate::Engine::modal_forces`]: radians, counter-clockwise
 /// from +x, phi = pi/2 pointing at the detector, the rotor's phase offset added inside. Cheap to
 /// clone (the coefficients are shared) and `Send + Sync`.
+///
+/// **Accuracy between the samples.** The series equals the force at the N sample angles; in
+/// between it misses the harmonics above N/2 (they alias onto the ones kept). For the paper's
+/// bars at d0 = 0.3 m that is about 1e-5 of the peak at mid-sample angles with the default 64
+/// angles, and it falls geometrically with N: 256 angles give about 1e-12. A simulator that
+/// needs more than the default takes a resolution with more `angles`, or calls
+/// [`crate::Engine::modal_forces`], which evaluates the force directly at any angle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorSeries {
     /// c_n over the absolute angle, n = 0 ..= N/2.
@@ -31,14 +38,21 @@ impl RotorSeries {
     /// rotor with `phase_offset` (rad). The absolute-angle coefficients are
     /// c_n = own_n e^{i n offset}, since F(phi) = F_own(phi + offset).
     pub fn new(own: &[Complex64], samples: usize, phase_offset: f64) -> Result<Self> {
-        if samples < 2 || own.len() != samples / 2 + 1 {
-            return Err(Error::OutOfRange {
+        crate::error::check_count("samples", samples, 2, crate::limits::MAX_ANGLES)?;
+        if own.len() != samples / 2 + 1 {
+            return Err(Error::Invalid {
                 field: "coefficients".into(),
-                value: own.len() as f64,
-                allowed: format!(
-                    "N/2 + 1 harmonics for N >= 2 angle samples (N = {samples} needs {})",
+                reason: format!(
+                    "{} harmonic(s) given: N = {samples} angle samples give N/2 + 1 = {}",
+                    own.len(),
                     samples / 2 + 1
                 ),
+            });
+        }
+        if let Some(c) = own.iter().find(|c| !c.is_finite()) {
+            return Err(Error::Invalid {
+                field: "coefficients".into(),
+                reason: format!("{c} is not finite: every coefficient must be"),
             });
         }
         crate::error::check_finite("phase_offset", phase_offset, "rad")?;

@@ -103,6 +103,13 @@ impl Setup {
     /// Checks that `d0` is finite and positive and that every bar clears the detector there.
     pub fn check_distance(&self, d0: f64) -> Result<()> {
         check_positive("d0", d0, "m")?;
+        if d0 > crate::limits::MAX_D0 {
+            return Err(Error::OutOfRange {
+                field: "d0".into(),
+                value: d0,
+                allowed: format!("at most {:e} m", crate::limits::MAX_D0),
+            });
+        }
         for i in 0..self.rotor_count() {
             let clearance = self.clearance(i, d0);
             if clearance.is_nan() || clearance <= 0.0 {
