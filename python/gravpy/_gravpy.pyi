@@ -104,6 +104,8 @@ def body_field(
     centre: tuple[float, float, float],
     resolution: dict[str, Any],
     gravitational_constant: float,
+    threads: Optional[int] = None,
+    force: bool = False,
 ) -> npt.NDArray[np.float64]: ...
 def phase_transfer(
     omega: npt.NDArray[np.float64], angular_frequency: float, quality_factor: float

@@ -182,3 +182,115 @@ fn a_point_on_a_point_mass_is_refused_by_name() {
     .unwrap_err();
     assert!(e.to_string().contains("points[1]"), "{e}");
 }
+
+fn one_mass_at(x: f64) -> Body {
+    Body {
+        shape: BodyShape::Points(PointCloud {
+            x: vec![x, -x],
+            y: vec![0.0, 0.0],
+            z: vec![0.0, 0.0],
+            m: vec![1.0, 1.0],
+        }),
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        phase_offset: 0.0,
+    }
+}
+
+#[test]
+fn a_point_on_a_turned_or_moved_point_mass_is_refused_despite_rounding() {
+    // Turned by 90 deg the mass at (0.1, 0, 0) lands at (6e-18, 0.1, 0), and moved by 0.2 it
+    // lands at 0.30000000000000004: the plain sum gives 1e34 and 3e32 there, finite noise.
+    let body = one_mass_at(0.1);
+    let res = Resolution::converged();
+    let turned = body_field(
+        FieldSource::Body(&body),
+        &res,
+        1.0,
+        std::f64::consts::FRAC_PI_2,
+        [0.0; 3],
+        &[[0.0, 0.1, 0.0]],
+    );
+    assert!(
+        matches!(turned, Err(Error::SingularFieldPoint { index: 0, .. })),
+        "{turned:?}"
+    );
+    let moved = body_field(
+        FieldSource::Body(&body),
+        &res,
+        1.0,
+        0.0,
+        [0.2, 0.0, 0.0],
+        &[[1.0, 2.0, 3.0], [0.3, 0.0, 0.0]],
+    );
+    assert!(
+        matches!(moved, Err(Error::SingularFieldPoint { index: 1, .. })),
+        "{moved:?}"
+    );
+    // A point a micrometre off the mass is not on it: Newton's law, to rounding.
+    let near = body_field(
+        FieldSource::Body(&body),
+        &res,
+        1.0,
+        0.0,
+        [0.2, 0.0, 0.0],
+        &[[0.3 + 1e-6, 0.0, 0.0]],
+    )
+    .unwrap();
+    let want = -(1.0 / 1e-12 + 1.0 / (0.2 + 1e-6_f64).powi(2));
+    assert!((near[0][0] - want).abs() < 1e-6 * want.abs(), "{near:?}");
+}
+
+#[test]
+fn a_bare_body_is_named_body_and_long_or_cancelled_calls_stop() {
+    let mut b = bar();
+    b.mass = -1.0;
+    let e = body_field(
+        FieldSource::Bar(&b),
+        &Resolution::converged(),
+        1.0,
+        0.0,
+        [0.0; 3],
+        &[[1.0, 1.0, 1.0]],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("body.mass") && !e.contains("bars[0]"), "{e}");
+    let b = bar();
+    let points = vec![[1.0, 1.0, 1.0]; 1000];
+    // Over a budget: refused before any work.
+    let small = FieldLimits {
+        budget: limits::Budget {
+            max_interactions: 10.0,
+        },
+        cancel: None,
+    };
+    let e = body_field_limited(
+        FieldSource::Bar(&b),
+        &Resolution::converged(),
+        1.0,
+        0.0,
+        [0.0; 3],
+        &points,
+        small,
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::TooLarge { .. }), "{e}");
+    // A set cancel flag stops the call.
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    let e = body_field_limited(
+        FieldSource::Bar(&b),
+        &Resolution::converged(),
+        1.0,
+        0.0,
+        [0.0; 3],
+        &points,
+        FieldLimits {
+            cancel: Some(&cancel),
+            ..FieldLimits::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::Interrupted), "{e}");
+}

@@ -128,8 +128,9 @@ pub mod low_level {
 
 pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};
 pub use engine::{
-    all_configurations, all_names, body_field, gravitational_wave_power, Configuration, Direction,
-    Engine, FieldSource, Response, ResponseGrid, Sweep, SweepGrid,
+    all_configurations, all_names, body_field, body_field_limited, gravitational_wave_power,
+    Configuration, Direction, Engine, FieldLimits, FieldSource, Response, ResponseGrid, Sweep,
+    SweepGrid,
 };
 pub use error::{Error, Result};
 pub use geometry::{Bar, Body, BodyShape, Hole, PointCloud};

@@ -7,7 +7,7 @@ use crate::errors::{conversion_error, interruptible, KernelError};
 use gravkernel::limits::Budget;
 use gravkernel::setup::{BarSpec, BodySpec};
 use gravkernel::with_threads;
-use gravkernel::{Bar, Body, Complex64, Engine, FieldSource};
+use gravkernel::{Bar, Body, Complex64, Engine, FieldLimits, FieldSource};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -83,7 +83,8 @@ pub fn rotor_series<'py>(
 /// shape (N, 3). `body` is a `[[bars]]` table, or a `[[bodies]]` table (it has `kind`); a bar
 /// is summed by `resolution.bar_model`, a body as the point masses of `resolution.body`.
 #[pyfunction]
-#[pyo3(signature = (body, points, angle, centre, resolution, gravitational_constant))]
+#[pyo3(signature = (body, points, angle, centre, resolution, gravitational_constant, threads=None, force=false))]
+#[allow(clippy::too_many_arguments)] // the Python signature, keyword arguments included
 pub fn body_field<'py>(
     py: Python<'py>,
     body: &Bound<'py, PyAny>,
@@ -92,19 +93,28 @@ pub fn body_field<'py>(
     centre: [f64; 3],
     resolution: &Bound<'py, PyAny>,
     gravitational_constant: f64,
+    threads: Option<usize>,
+    force: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let resolution = resolution_from_py(resolution)?;
     let pts = field_points_from_py(&points)?;
     let source = SourceBody::from_py(body)?;
-    let values = interruptible(py, |_| {
-        gravkernel::body_field(
-            source.as_source(),
-            &resolution,
-            gravitational_constant,
-            angle,
-            centre,
-            &pts,
-        )
+    let values = interruptible(py, |cancel| {
+        with_threads(threads, || {
+            gravkernel::body_field_limited(
+                source.as_source(),
+                &resolution,
+                gravitational_constant,
+                angle,
+                centre,
+                &pts,
+                FieldLimits {
+                    budget: Budget::forced(force),
+                    cancel: Some(cancel),
+                },
+            )
+        })
+        .and_then(|r| r)
     })?;
     let rows: Vec<Vec<f64>> = values.iter().map(|v| v.to_vec()).collect();
     PyArray2::from_vec2(py, &rows).map_err(|e| {

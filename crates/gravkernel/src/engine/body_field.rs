@@ -4,8 +4,27 @@
 use crate::error::{Error, Result};
 use crate::geometry::{Bar, Body, PointCloud};
 use crate::kernel;
+use crate::limits::Budget;
 use crate::numerics::{BarModel, Resolution};
+use crate::parallel::iter::*;
 use nalgebra::Vector3;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A point closer to a point mass than this many units of rounding of the coordinates
+/// (relative to the size of the placed body, its centre and the point) is on the mass: the
+/// field there is finite only by the accident of rounding.
+const ON_A_MASS: f64 = 64.0 * f64::EPSILON;
+
+/// What bounds a long [`body_field_limited`] call: its cost budget (in point-pair
+/// interactions, as [`crate::Engine::sweep`] counts them), and a flag that stops it with
+/// [`Error::Interrupted`] within a few milliseconds of being set.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FieldLimits<'a> {
+    /// Refuses work over it before anything is computed.
+    pub budget: Budget,
+    /// Set from another thread (a Ctrl-C handler) to stop the call.
+    pub cancel: Option<&'a AtomicBool>,
+}
 
 /// A body whose field [`body_field`] computes.
 #[derive(Debug, Clone, Copy)]
@@ -21,7 +40,9 @@ pub enum FieldSource<'a> {
 /// (rad, counter-clockwise about z) about its rotation axis placed at `centre` (m), with
 /// gravitational constant `g`. The bar's own `x`, `z` and the body's placement fields are not
 /// used: `centre` places it. A point inside a prism gets the exact interior field; a point on a
-/// point mass is refused with [`Error::SingularFieldPoint`] naming the point.
+/// point mass (up to the rounding of the coordinates) is refused with
+/// [`Error::SingularFieldPoint`] naming the point. Work over the default [`Budget`] is refused
+/// before it starts; [`body_field_limited`] takes another budget and a cancel flag.
 pub fn body_field(
     source: FieldSource<'_>,
     resolution: &Resolution,
@@ -30,53 +51,112 @@ pub fn body_field(
     centre: [f64; 3],
     points: &[[f64; 3]],
 ) -> Result<Vec<[f64; 3]>> {
+    body_field_limited(
+        source,
+        resolution,
+        g,
+        angle,
+        centre,
+        points,
+        FieldLimits::default(),
+    )
+}
+
+/// As [`body_field`], bounded by `limits`: its budget, and its cancel flag (checked between
+/// pieces of a few milliseconds of work). The points are spread over the thread pool (feature
+/// `parallel`); each point's sum has a fixed order, so the result does not depend on it.
+pub fn body_field_limited(
+    source: FieldSource<'_>,
+    resolution: &Resolution,
+    g: f64,
+    angle: f64,
+    centre: [f64; 3],
+    points: &[[f64; 3]],
+    limits: FieldLimits<'_>,
+) -> Result<Vec<[f64; 3]>> {
+    let stop = AtomicBool::new(false);
+    let cancel = limits.cancel.unwrap_or(&stop);
     crate::error::check_positive("gravitational_constant", g, "m^3 kg^-1 s^-2")?;
     crate::error::check_finite("angle", angle, "rad")?;
     for (q, c) in centre.iter().enumerate() {
         crate::error::check_finite(&format!("centre[{q}]"), *c, "m")?;
     }
-    if let Some(v) = points.iter().flatten().find(|v| !v.is_finite()) {
-        crate::error::check_finite("points", *v, "m")?;
+    if let Some(i) = points.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
+        let v = points[i]
+            .iter()
+            .copied()
+            .find(|v| !v.is_finite())
+            .unwrap_or(f64::NAN);
+        crate::error::check_finite(&format!("points[{i}]"), v, "m")?;
     }
     let (s, c) = angle.sin_cos();
     let closed_form = match source {
         FieldSource::Bar(bar) if resolution.bar_model != BarModel::Points => Some(bar),
         _ => None,
     };
-    let values: Vec<[f64; 3]> = if let Some(bar) = closed_form {
-        bar.validate(0)?;
-        points
-            .iter()
-            .map(|p| {
-                // Into the bar's frame, the closed form, and back out (a rotation about z).
-                let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
-                let q = [c * dx + s * dy, -s * dx + c * dy, p[2] - centre[2]];
-                let f = bar.closed_form_field_over_g(resolution.bar_model, q);
-                [
-                    g * (c * f[0] - s * f[1]),
-                    g * (s * f[0] + c * f[1]),
-                    g * f[2],
-                ]
-            })
-            .collect()
-    } else {
-        let cloud = match source {
-            FieldSource::Bar(bar) => {
-                bar.validate(0)?;
-                bar.point_cloud(&resolution.bar)
-            }
-            FieldSource::Body(body) => {
-                body.validate(0)?;
-                body.point_cloud(&resolution.body)
-            }
-        };
-        let mut placed = PointCloud::default();
-        cloud.place_into(angle, Vector3::from(centre), &mut placed);
-        points
-            .iter()
-            .map(|p| kernel::field_over_g(*p, &placed).map(|f| g * f))
-            .collect()
+    // A bare body is named `body`, not by the index of a setup it is not in.
+    match source {
+        FieldSource::Bar(bar) => bar.validate(0).map_err(|e| bare(e, "bars[0]."))?,
+        FieldSource::Body(body) => body.validate(0).map_err(|e| bare(e, "bodies[0]."))?,
+    }
+    let cloud = match (source, closed_form) {
+        (_, Some(_)) => PointCloud::default(),
+        (FieldSource::Bar(bar), None) => bar.point_cloud(&resolution.bar),
+        (FieldSource::Body(body), None) => body.point_cloud(&resolution.body),
     };
+    let per_point = if closed_form.is_some() {
+        super::sweep::CLOSED_FORM_COST
+    } else {
+        cloud.len().max(1)
+    };
+    limits.budget.check(
+        (points.len() * per_point) as f64,
+        &format!("{} point(s) x {per_point} source(s)", points.len()),
+    )?;
+    let mut placed = PointCloud::default();
+    cloud.place_into(angle, Vector3::from(centre), &mut placed);
+    // The scale the rounding of a difference of coordinates is relative to.
+    let extent = (0..placed.len())
+        .map(|e| {
+            (placed.x[e] - centre[0])
+                .abs()
+                .max((placed.y[e] - centre[1]).abs())
+                .max((placed.z[e] - centre[2]).abs())
+        })
+        .fold(0.0, f64::max);
+    let centre_size = centre.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let field_at = |p: &[f64; 3]| -> [f64; 3] {
+        if let Some(bar) = closed_form {
+            // Into the bar's frame, the closed form, and back out (a rotation about z).
+            let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
+            let q = [c * dx + s * dy, -s * dx + c * dy, p[2] - centre[2]];
+            let f = bar.closed_form_field_over_g(resolution.bar_model, q);
+            [
+                g * (c * f[0] - s * f[1]),
+                g * (s * f[0] + c * f[1]),
+                g * f[2],
+            ]
+        } else {
+            let (f, nearest) = kernel::field_and_nearest_over_g(*p, &placed);
+            let size = p.iter().fold(centre_size + extent, |a, v| a.max(v.abs()));
+            if nearest.sqrt() <= ON_A_MASS * size {
+                return [f64::NAN; 3]; // on a mass: refused below, naming the point
+            }
+            f.map(|x| g * x)
+        }
+    };
+    // Pieces of a few milliseconds, with a look at the cancel flag before each.
+    let piece = (super::sweep::TASK_INTERACTIONS / per_point).max(1);
+    let values: Vec<[f64; 3]> = points
+        .par_chunks(piece)
+        .map(|chunk| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Interrupted);
+            }
+            Ok(chunk.iter().map(field_at).collect::<Vec<_>>())
+        })
+        .collect::<Result<Vec<_>>>()?
+        .concat();
     if let Some(i) = values.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
         return Err(Error::SingularFieldPoint {
             index: i,
@@ -84,4 +164,32 @@ pub fn body_field(
         });
     }
     Ok(values)
+}
+
+/// `e` with the field names of a setup's first rotor (`prefix`) renamed to `body.`.
+fn bare(e: Error, prefix: &str) -> Error {
+    let rename = |field: String| match field.strip_prefix(prefix) {
+        Some(rest) => format!("body.{rest}"),
+        None => field,
+    };
+    match e {
+        Error::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => Error::OutOfRange {
+            field: rename(field),
+            value,
+            allowed,
+        },
+        Error::Invalid { field, reason } => Error::Invalid {
+            field: rename(field),
+            reason,
+        },
+        Error::Missing { field, requirement } => Error::Missing {
+            field: rename(field),
+            requirement,
+        },
+        other => other,
+    }
 }

@@ -13,7 +13,7 @@ pub mod rotor_forces;
 pub mod roundoff;
 pub mod sweep;
 
-pub use body_field::{body_field, FieldSource};
+pub use body_field::{body_field, body_field_limited, FieldLimits, FieldSource};
 pub use configuration::{
     all_configurations, all_names, check_rotor_count, configurations, Configuration, Direction,
 };

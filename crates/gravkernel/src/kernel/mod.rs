@@ -29,7 +29,7 @@ mod x86;
 
 pub use dispatch::{modal_sum, modal_sum_with, KernelPath};
 pub use packed::{PackedNodes, LANES};
-pub use portable::{field_over_g, modal_sum_reference, term_magnitudes};
+pub use portable::{field_and_nearest_over_g, field_over_g, modal_sum_reference, term_magnitudes};
 
 #[cfg(test)]
 mod tests;

@@ -93,6 +93,28 @@ pub fn modal_sum_reference(nodes: &DetectorNodes, sources: &PointCloud) -> f64 {
     total
 }
 
+/// As [`field_over_g`], also returning the smallest squared distance from `point` to a
+/// source, m^2: a caller refuses a point that sits on a mass up to rounding, where the sum is
+/// finite but meaningless.
+pub fn field_and_nearest_over_g(point: [f64; 3], sources: &PointCloud) -> ([f64; 3], f64) {
+    let mut g = [0.0; 3];
+    let mut nearest = f64::INFINITY;
+    for e in 0..sources.len() {
+        let d = [
+            sources.x[e] - point[0],
+            sources.y[e] - point[1],
+            sources.z[e] - point[2],
+        ];
+        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        nearest = nearest.min(r2);
+        let s = sources.m[e] / (r2 * r2.sqrt());
+        for k in 0..3 {
+            g[k] += s * d[k];
+        }
+    }
+    (g, nearest)
+}
+
 /// Gravitational acceleration divided by G at `point` from `sources`, kg/m^2.
 pub fn field_over_g(point: [f64; 3], sources: &PointCloud) -> [f64; 3] {
     let mut g = [0.0; 3];
