@@ -9,12 +9,19 @@
 //! to five orders of magnitude between one and three diagonals, and by two near the surface of
 //! a 1e4:1 needle, so these tests fail for it.
 //!
+//! The rod far from its centre is checked against `tests/data/rod_far_reference.tsv` (60-digit
+//! mpmath values by `scripts/rod_far_reference.py`): no 1 Omega harmonic, a 2 Omega one that
+//! matches, and no jump where the closed form hands over to the far-field series.
+//!
 //! Run with `cargo test --release --test prism_precision -- --nocapture` for the tables.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use gravkernel::geometry::{rod_field_over_g, Cuboid};
+use gravkernel::detector::DetectorNodes;
+use gravkernel::geometry::{rod_far_field_over_g, rod_field_over_g, Bar, Cuboid};
+use gravkernel::numerics::harmonics::coefficients;
 use gravkernel::*;
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 
 /// Relative error allowed anywhere, outside, on or inside the body.
 const TOLERANCE: f64 = 1e-13;
@@ -244,7 +251,231 @@ fn the_rod_keeps_its_2_omega_harmonic_and_no_1_omega_far_out() {
         println!(
             "rod at {lengths:>6} lengths: |c1|/|c2| = {ratio:.1e}, 2 Omega vs 40 points on the axis {off:.1e}"
         );
-        assert!(ratio < 1e-7, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
+        assert!(ratio < 1e-12, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
         assert!(off < 1e-6, "{lengths}: 2 Omega off by {off:.2e}");
+    }
+}
+
+// The thin rod far from its centre (issue 15, item 1, the rod): `tests/data/rod_far_reference.tsv`
+// holds 60-digit mpmath values written by `scripts/rod_far_reference.py`.
+
+const LENGTHS: [f64; 3] = [300.0, 3000.0, 1e4];
+const ANGLES: usize = 64;
+
+struct FarReference {
+    sweep: Vec<([f64; 3], [f64; 3])>,
+    /// (bar lengths, c_2 of g_y / G).
+    harmonics: Vec<(f64, Complex64)>,
+}
+
+fn far_reference() -> FarReference {
+    let mut r = FarReference {
+        sweep: Vec::new(),
+        harmonics: Vec::new(),
+    };
+    for line in include_str!("data/rod_far_reference.tsv").lines() {
+        if line.starts_with('#') {
+            continue;
+        }
+        let f: Vec<&str> = line.split('\t').collect();
+        let num = |i: usize| f[i].parse::<f64>().unwrap();
+        match f[0] {
+            "sweep" => r
+                .sweep
+                .push(([num(1), num(2), num(3)], [num(4), num(5), num(6)])),
+            "harmonic" => r.harmonics.push((num(1), Complex64::new(num(2), num(3)))),
+            other => panic!("unknown row kind {other}"),
+        }
+    }
+    r
+}
+
+fn angle(j: usize) -> f64 {
+    2.0 * PI * j as f64 / ANGLES as f64
+}
+
+/// The paper's first bar alone, with the engine's setup and resolution for `model`.
+fn paper_bar(model: BarModel) -> (Setup, Resolution) {
+    let mut setup = Setup::paper();
+    setup.bars.truncate(1);
+    let res = Resolution {
+        half_turn_symmetry: false,
+        bar_model: model,
+        ..Resolution::paper()
+    };
+    (setup, res)
+}
+
+/// The detector point of the harmonic references, from the bar's rotation centre, m.
+fn detector_offset(setup: &Setup, d0: f64) -> [f64; 3] {
+    let c = setup.centre(0, d0);
+    [0.1 - c[0], -c[1], -c[2]]
+}
+
+#[test]
+fn the_switch_to_the_far_field_series_does_not_jump() {
+    // A unit rod turned by 0.3 rad, on a line from 3 to 5 lengths across the switch at 3.85:
+    // the closed form before it, the series after it, both within 1e-15 of 60-digit values.
+    let bar = Bar {
+        length: 1.0,
+        width: 1e-3,
+        height: 1e-3,
+        mass: 1.0,
+        x: 0.0,
+        z: 0.0,
+        phase_offset: 0.0,
+        eccentricity: [0.0, 0.0],
+    };
+    let turn = 0.3f64.sin_cos();
+    let u = [turn.1, turn.0, 0.0];
+    let r = far_reference();
+    assert_eq!(r.sweep.len(), 40);
+    let mut errors = Vec::new();
+    let (mut near, mut far) = (0, 0);
+    for (p, want) in &r.sweep {
+        let got = bar.closed_form_field_over_g_turned(BarModel::Rod, turn, *p);
+        match rod_far_field_over_g(0.5, 1.0, u, *p) {
+            Some(series) => {
+                far += 1;
+                assert_eq!(got, series.total(), "the series beyond the switch");
+            }
+            None => near += 1,
+        }
+        errors.push(rel_error(got, *want));
+    }
+    let line: Vec<String> = errors.iter().map(|e| format!("{e:.0e}")).collect();
+    println!("rod, 3 to 5 lengths: {}", line.join(" "));
+    let max = errors.iter().copied().fold(0.0, f64::max);
+    let jump = errors
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    println!("{near} near, {far} far; max error {max:.2e}, largest step {jump:.2e}");
+    assert!(near >= 10 && far >= 10, "the line crosses the switch");
+    assert!(max <= 1e-15, "max error {max:.2e}: {errors:?}");
+}
+
+#[test]
+fn the_rods_quadrupole_and_up_match_60_digit_references_far_out() {
+    // The far field's angle-dependent part, on its own, to 1e-13 of the 60-digit 2 Omega
+    // coefficient. The bar-frame closed form minus the same monopole is off by the rounding
+    // of the turned point (1e-16 of the monopole, (d / L)^2 times 2 Omega), printed beside.
+    let (setup, _) = paper_bar(BarModel::Rod);
+    let bar = &setup.bars[0];
+    for (lengths, want) in far_reference().harmonics {
+        let offset = detector_offset(&setup, lengths * bar.length);
+        let (mut rest, mut old) = (Vec::new(), Vec::new());
+        for j in 0..ANGLES {
+            let (s, c) = angle(j).sin_cos();
+            let far = rod_far_field_over_g(0.5 * bar.length, bar.mass, [c, s, 0.0], offset)
+                .expect("far from the rod");
+            rest.push(far.rest[1]);
+            let p = [
+                c * offset[0] + s * offset[1],
+                -s * offset[0] + c * offset[1],
+                0.0,
+            ];
+            let g = rod_field_over_g(-0.5 * bar.length, 0.5 * bar.length, bar.mass, p);
+            old.push(s * g[0] + c * g[1] - far.monopole[1]);
+        }
+        let got = coefficients(&rest).unwrap()[2];
+        let before = coefficients(&old).unwrap()[2];
+        let error = (got - want).norm() / want.norm();
+        let old_error = (before - want).norm() / want.norm();
+        println!(
+            "{lengths:>6} lengths: 2 Omega of the series' rest {error:.1e}, of the bar-frame closed form {old_error:.1e}"
+        );
+        assert!(error <= 1e-13, "{lengths}: {error:.2e}");
+    }
+}
+
+#[test]
+fn engine_field_has_no_1_omega_and_a_2_omega_within_its_own_rounding() {
+    // Through `Engine::field`, g_y is a double of the size of the monopole, so 2 Omega can be
+    // no better than about 1e-16 |c_0| / |c_2| ((d / L)^2 1e-16); within that, it matches the
+    // references, and to 1e-10 where that allows (300 lengths). 1 Omega is nothing: a half
+    // turn gives the same bits.
+    let (setup, res) = paper_bar(BarModel::Rod);
+    let engine = Engine::new(setup.clone(), res).unwrap();
+    let g = setup.gravitational_constant;
+    for (lengths, want) in far_reference().harmonics {
+        let d0 = lengths * setup.bars[0].length;
+        let gy: Vec<f64> = (0..ANGLES)
+            .map(|j| engine.field(d0, &[angle(j)], &[[0.1, 0.0, 0.0]]).unwrap()[0][1] / g)
+            .collect();
+        let c = coefficients(&gy).unwrap();
+        let error = (c[2] - want).norm() / want.norm();
+        let floor = 8.0 * f64::EPSILON * c[0].norm() / want.norm();
+        let ratio = c[1].norm() / c[2].norm();
+        println!(
+            "{lengths:>6} lengths: |c1|/|c2| = {ratio:.1e}, 2 Omega error {error:.1e} (rounding floor {floor:.1e})"
+        );
+        assert!(ratio < 1e-12, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
+        assert!(error <= floor.max(1e-10), "{lengths}: {error:.2e}");
+    }
+}
+
+#[test]
+fn the_modal_force_of_the_rod_keeps_1_omega_at_the_rounding_of_its_2_omega() {
+    // Through the modal force (`bar_coefficients`, every angle computed). Its node terms
+    // cancel: a free-free mode ignores a uniform field and its gradient, so the modal force
+    // is (L_d / d)^2 of the terms. The monopole's terms, the same at every angle, are summed
+    // apart from the terms that turn, whose rounding alone then bounds both harmonics:
+    // 2 Omega matches the sum over the nodes of their weights times the 60-digit-exact
+    // 2 Omega of the series' rest within it, and 1 Omega, which symmetry forces to zero, stays
+    // under it (1e-12 of 2 Omega at 300 lengths). Summed together, the monopole's rounding
+    // made 2 Omega 1e-6 off at 300 lengths and noise at 1e4.
+    let (setup, res) = paper_bar(BarModel::Rod);
+    let engine = Engine::new(setup.clone(), res).unwrap();
+    let nodes = DetectorNodes::new(&setup.detector, res.model, &res.detector).unwrap();
+    let bar = &setup.bars[0];
+    let g = setup.gravitational_constant;
+    for lengths in LENGTHS {
+        let d0 = lengths * bar.length;
+        let c = &engine.bar_coefficients(d0).unwrap()[0];
+        let centre = setup.centre(0, d0);
+        let mut want = Complex64::new(0.0, 0.0);
+        let mut scale = 0.0;
+        for i in 0..nodes.len() {
+            let offset = [
+                nodes.x[i] - centre[0],
+                nodes.y[i] - centre[1],
+                nodes.z[i] - centre[2],
+            ];
+            let rest: Vec<[f64; 3]> = (0..ANGLES)
+                .map(|j| {
+                    let (s, co) = angle(j).sin_cos();
+                    rod_far_field_over_g(0.5 * bar.length, bar.mass, [co, s, 0.0], offset)
+                        .expect("far from the rod")
+                        .rest
+                })
+                .collect();
+            let weights = [nodes.px[i], nodes.py[i], nodes.pz[i]];
+            for q in 0..3 {
+                let series: Vec<f64> = rest.iter().map(|r| r[q]).collect();
+                want += coefficients(&series).unwrap()[2] * (g * weights[q]);
+            }
+            let largest = rest.iter().map(|r| norm(*r)).fold(0.0, f64::max);
+            scale += g * norm(weights) * largest;
+        }
+        let floor = 8.0 * f64::EPSILON * scale;
+        let ratio = c[1].norm() / c[2].norm();
+        let error = (c[2] - want).norm() / want.norm();
+        println!(
+            "{lengths:>6} lengths: modal force |c1|/|c2| = {ratio:.1e}, 2 Omega vs the nodes' sum {error:.1e} (rounding floor {:.1e})",
+            floor / want.norm()
+        );
+        assert!(
+            c[1].norm() <= floor,
+            "{lengths}: 1 Omega {:.2e}",
+            c[1].norm()
+        );
+        assert!(
+            error <= (floor / want.norm()).max(1e-10),
+            "{lengths}: {error:.2e}"
+        );
+        if lengths <= 300.0 {
+            assert!(ratio < 1e-12, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
+        }
     }
 }

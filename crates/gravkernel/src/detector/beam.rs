@@ -96,6 +96,16 @@ impl FreeFreeBeam {
         youngs_modulus * height * width.powi(3) / 12.0
     }
 
+    /// The largest distance from `point` of a point of the beam, which spans [0, length]
+    /// along x and is centred on the x axis across it, m: every detector node lies within.
+    pub fn farthest_from(&self, point: [f64; 3]) -> f64 {
+        let span = |lo: f64, hi: f64, p: f64| (p - lo).abs().max((hi - p).abs());
+        let x = span(0.0, self.length, point[0]);
+        let y = span(-0.5 * self.width, 0.5 * self.width, point[1]);
+        let z = span(-0.5 * self.height, 0.5 * self.height, point[2]);
+        (x * x + y * y + z * z).sqrt()
+    }
+
     /// Mass per unit length mu = M_d / L_d, kg/m.
     pub fn linear_density(&self) -> f64 {
         self.mass / self.length

@@ -48,15 +48,9 @@ pub fn body_field(
         points
             .iter()
             .map(|p| {
-                // Into the bar's frame, the closed form, and back out (a rotation about z).
-                let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
-                let q = [c * dx + s * dy, -s * dx + c * dy, p[2] - centre[2]];
-                let f = bar.closed_form_field_over_g(resolution.bar_model, q);
-                [
-                    g * (c * f[0] - s * f[1]),
-                    g * (s * f[0] + c * f[1]),
-                    g * f[2],
-                ]
+                let offset = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+                let f = bar.closed_form_field_over_g_turned(resolution.bar_model, (s, c), offset);
+                f.map(|x| g * x)
             })
             .collect()
     } else {

@@ -69,11 +69,12 @@ impl Engine {
                         kernel::field_over_g(*p, &placed[k])
                     } else {
                         let c = self.setup.centre(k, d0);
-                        let (s, co) = angles[k].sin_cos();
-                        let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
-                        let q = [co * dx + s * dy, -s * dx + co * dy, p[2] - c[2]];
-                        let gb = self.setup.bars[k].closed_form_field_over_g(model, q);
-                        [co * gb[0] - s * gb[1], s * gb[0] + co * gb[1], gb[2]]
+                        let offset = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+                        self.setup.bars[k].closed_form_field_over_g_turned(
+                            model,
+                            angles[k].sin_cos(),
+                            offset,
+                        )
                     };
                     for q in 0..3 {
                         total[q] += g * f[q];

@@ -335,24 +335,45 @@ impl Engine {
     ) -> f64 {
         let bar = &self.setup.bars[k];
         let (s, c) = angle.sin_cos();
+        let model = self.resolution.bar_model;
         let nodes = &self.nodes;
-        // One running sum in node order, as a single `sum()` over all nodes would make.
-        let mut total = 0.0;
+        // The far-field switch per node only where a node can be far from the rod, so that the
+        // paper's sweeps, all near, run the loop they always ran.
+        let any_far = bar.far_field_may_apply(model, self.setup.detector.farthest_from(centre));
+        // One running sum in node order, as a single `sum()` over all nodes would make. Where
+        // the rod's far field applies, its part that turns is summed apart: the node terms of
+        // the monopole cancel (a free-free mode ignores a uniform field and its gradient), and
+        // their rounding would swamp 2 Omega far out (docs/design.md#exact-prism-and-thin-rod).
+        let (mut total, mut turning) = (0.0, 0.0);
         for start in (0..nodes.len()).step_by(CLOSED_FORM_PIECE) {
             if cancel.load(Ordering::Relaxed) {
                 return 0.0;
             }
             let end = (start + CLOSED_FORM_PIECE).min(nodes.len());
+            if any_far {
+                (total, turning) = (start..end).fold((total, turning), |acc, i| {
+                    let offset = [
+                        nodes.x[i] - centre[0],
+                        nodes.y[i] - centre[1],
+                        nodes.z[i] - centre[2],
+                    ];
+                    let (f, t) = bar.closed_form_field_over_g_split(model, (s, c), offset);
+                    let project =
+                        |g: [f64; 3]| nodes.px[i] * g[0] + nodes.py[i] * g[1] + nodes.pz[i] * g[2];
+                    (acc.0 + project(f), acc.1 + project(t))
+                });
+                continue;
+            }
             total = (start..end).fold(total, |acc, i| {
                 let (dx, dy) = (nodes.x[i] - centre[0], nodes.y[i] - centre[1]);
                 let p = [c * dx + s * dy, -s * dx + c * dy, nodes.z[i] - centre[2]];
-                let gb = bar.closed_form_field_over_g(self.resolution.bar_model, p);
+                let gb = bar.closed_form_field_over_g(model, p);
                 let gx = c * gb[0] - s * gb[1];
                 let gy = s * gb[0] + c * gb[1];
                 acc + (nodes.px[i] * gx + nodes.py[i] * gy + nodes.pz[i] * gb[2])
             });
         }
-        total
+        turning + total
     }
 
     /// Coefficients `[k][n]` of each bar's modal force over its own angle at `d0`.

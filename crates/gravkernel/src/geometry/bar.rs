@@ -4,7 +4,7 @@
 
 use super::cloud::PointCloud;
 use super::prism::Cuboid;
-use super::rod::rod_field_over_g;
+use super::rod::{rod_far_series, rod_field_over_g, RodFarField, SERIES_MAX_RATIO2};
 use crate::error::{check_finite, check_positive, Result};
 use crate::numerics::{BarModel, BarRule};
 
@@ -91,6 +91,90 @@ impl Bar {
             }
             _ => self.cuboid().field_over_g(p),
         }
+    }
+
+    /// Attraction divided by G, kg/m^2, by the closed form of `model` at `offset` from the
+    /// rotation centre, with the bar turned about z by the angle whose sine and cosine are
+    /// `turn`; `offset` and the result in the fixed (lab) frame.
+    ///
+    /// The point is turned into the bar's frame and the field back out of it, except for the
+    /// rod far from its centre, whose far-field series is evaluated in the lab frame
+    /// ([`rod_far_field_over_g`]): there the monopole does not depend on the angle, and the
+    /// rounding of the turned point would otherwise leak into the harmonics (a 1 Omega one
+    /// of a symmetric bar at 1e-8 of 2 Omega at 1e4 lengths).
+    #[inline]
+    pub fn closed_form_field_over_g_turned(
+        &self,
+        model: BarModel,
+        turn: (f64, f64),
+        offset: [f64; 3],
+    ) -> [f64; 3] {
+        let (steady, turning) = self.closed_form_field_over_g_split(model, turn, offset);
+        [0, 1, 2].map(|q| turning[q] + steady[q])
+    }
+
+    /// [`Bar::closed_form_field_over_g_turned`] as two parts whose sum is the field: the rod's
+    /// monopole and the rest where the far-field series applies (the first the same at every
+    /// angle of a symmetric bar, so that sums of it over many points can be kept apart from
+    /// the part that turns), and elsewhere the whole field and zero.
+    #[inline]
+    pub fn closed_form_field_over_g_split(
+        &self,
+        model: BarModel,
+        turn: (f64, f64),
+        offset: [f64; 3],
+    ) -> ([f64; 3], [f64; 3]) {
+        let (s, c) = turn;
+        let [dx, dy, dz] = offset;
+        let p = [c * dx + s * dy, -s * dx + c * dy, dz];
+        if let Some(far) = self.rod_far_field_turned(model, turn, p, [dx, dy]) {
+            return (far.monopole, far.rest);
+        }
+        let g = self.closed_form_field_over_g(model, p);
+        ([c * g[0] - s * g[1], s * g[0] + c * g[1], g[2]], [0.0; 3])
+    }
+
+    /// The rod's far field, in the lab frame, where `model` is the rod and the point, at `p`
+    /// in the bar's frame and at horizontal `offset` from the rotation centre in the lab's,
+    /// is far enough for it ([`rod_far_field_over_g`]); `None` elsewhere. The switch is
+    /// tested in the bar's frame, the series evaluated in the lab's.
+    #[inline]
+    fn rod_far_field_turned(
+        &self,
+        model: BarModel,
+        turn: (f64, f64),
+        p: [f64; 3],
+        offset: [f64; 2],
+    ) -> Option<RodFarField> {
+        let [ex, ey] = self.eccentricity;
+        let half = 0.5 * self.length;
+        let (x, y) = (p[0] - ex, p[1] - ey);
+        let far = half * half <= SERIES_MAX_RATIO2 * (x * x + y * y + p[2] * p[2]);
+        if model == BarModel::Rod && far {
+            Some(self.rod_far_field_lab(turn, [offset[0], offset[1], p[2]]))
+        } else {
+            None
+        }
+    }
+
+    /// False when no point within `distance` of the rotation centre can be far enough for
+    /// the rod's far-field series ([`Bar::closed_form_field_over_g_turned`] would then
+    /// always take the closed form); true for the rod otherwise.
+    pub fn far_field_may_apply(&self, model: BarModel, distance: f64) -> bool {
+        let reach = distance + self.eccentricity[0].hypot(self.eccentricity[1]);
+        let half = 0.5 * self.length;
+        // NaN (a non-finite distance) takes the careful path.
+        model == BarModel::Rod
+            && (reach.is_nan() || SERIES_MAX_RATIO2 * reach * reach >= half * half)
+    }
+
+    /// The rod's far field in the lab frame at `offset` from the rotation centre.
+    #[cold]
+    fn rod_far_field_lab(&self, (s, c): (f64, f64), offset: [f64; 3]) -> RodFarField {
+        let [ex, ey] = self.eccentricity;
+        let centre = [c * ex - s * ey, s * ex + c * ey, 0.0];
+        let r = [0, 1, 2].map(|q| offset[q] - centre[q]);
+        rod_far_series(0.5 * self.length, self.mass, [c, s, 0.0], r)
     }
 
     /// The bar split into point masses in its own frame (long axis along x). Each point

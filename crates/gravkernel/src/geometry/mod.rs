@@ -17,7 +17,7 @@ pub use body::{Body, BodyShape};
 pub use cloud::PointCloud;
 pub use cylinder::Hole;
 pub use prism::Cuboid;
-pub use rod::rod_field_over_g;
+pub use rod::{rod_far_field_over_g, rod_field_over_g, RodFarField, SERIES_MAX_TERMS};
 
 #[cfg(test)]
 mod tests;
