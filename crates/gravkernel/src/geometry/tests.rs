@@ -89,4 +89,42 @@ mod bodies {
         assert!((out.x[0] - 0.5).abs() < 1e-15);
         assert!((out.y[0] - 3.0).abs() < 1e-15);
     }
+
+    #[test]
+    fn the_rods_far_field_is_the_same_to_the_bit_half_a_turn_on() {
+        // Every term of the series is even in the rod's direction, and the monopole does not
+        // depend on it: turned by exactly half a turn, the rod gives the same bits (the
+        // closed form in the bar's frame does not: its turned point rounds differently).
+        use crate::geometry::rod::rod_far_field_over_g;
+        for (k, distance) in [4.0, 30.0, 3e3, 1e6].into_iter().enumerate() {
+            let (s, c) = (0.37 + k as f64).sin_cos();
+            let r = [0.3 * distance, -0.9 * distance, 0.2 * distance];
+            let one = rod_far_field_over_g(0.5, 2.0, [c, s, 0.0], r).unwrap();
+            let other = rod_far_field_over_g(0.5, 2.0, [-c, -s, 0.0], r).unwrap();
+            assert_eq!(one, other, "at {distance}");
+            assert_eq!(
+                one.monopole,
+                rod_far_field_over_g(0.5, 2.0, [1.0, 0.0, 0.0], r)
+                    .unwrap()
+                    .monopole
+            );
+        }
+    }
+
+    #[test]
+    fn the_far_field_switch_sits_where_its_truncation_bound_allows() {
+        // SERIES_MAX_TERMS terms meet the tolerance at the switch and not 1 % nearer; the
+        // series declines points nearer than the switch, and at the rod's centre.
+        use crate::geometry::rod::{rod_far_field_over_g, SERIES_MAX_RATIO2, SERIES_MAX_TERMS};
+        let bound = |x: f64| x.powi(SERIES_MAX_TERMS as i32) / (1.0 - x) / (0.5 * f64::EPSILON);
+        assert!(bound(SERIES_MAX_RATIO2) <= 1.0);
+        assert!(bound(1.01 * SERIES_MAX_RATIO2) > 1.0);
+        let switch = 0.5 / SERIES_MAX_RATIO2.sqrt();
+        assert!((switch - 3.85).abs() < 0.01, "{switch}");
+        let u = [1.0, 0.0, 0.0];
+        assert!(rod_far_field_over_g(0.5, 1.0, u, [0.0, 1.001 * switch, 0.0]).is_some());
+        assert!(rod_far_field_over_g(0.5, 1.0, u, [0.0, 0.999 * switch, 0.0]).is_none());
+        assert!(rod_far_field_over_g(0.5, 1.0, u, [0.0; 3]).is_none());
+        assert!(rod_far_field_over_g(0.5, 1.0, u, [f64::NAN, 9.0, 0.0]).is_none());
+    }
 }
