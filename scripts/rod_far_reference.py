@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write ``tests/data/rod_far_reference.tsv``: thin-rod fields at 60 digits for the far-field tests.
 
-Two kinds of rows, for ``tests/rod_far_field.rs``:
+Two kinds of rows, for ``tests/prism_precision.rs``:
 
 - ``sweep``: the attraction / G of a rod of unit length and mass, centred at the origin along
   (cos 0.3, sin 0.3, 0) (the direction exactly as the doubles ``sin_cos(0.3)`` give it), at 40
@@ -53,7 +53,7 @@ def unit_direction(c: float, s: float) -> tuple[mp.mpf, mp.mpf]:
 def table() -> str:
     mp.dps = DIGITS
     lines = [
-        "# Thin-rod fields at 60 digits for tests/rod_far_field.rs, written by scripts/rod_far_reference.py.",
+        "# Thin-rod fields at 60 digits for tests/prism_precision.rs, written by scripts/rod_far_reference.py.",
         "# sweep x y z g_x g_y g_z      (unit rod along (cos 0.3, sin 0.3, 0), attraction / G)",
         "# harmonic LENGTHS re_c2 im_c2  (2 Omega of g_y / G at the detector point, paper's first bar)",
     ]
