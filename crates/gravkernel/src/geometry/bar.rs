@@ -99,9 +99,9 @@ impl Bar {
     ///
     /// The point is turned into the bar's frame and the field back out of it, except for the
     /// rod far from its centre, whose far-field series is evaluated in the lab frame
-    /// ([`rod_far_field_over_g`]): there the monopole does not depend on the angle, and the
-    /// rounding of the turned point would otherwise leak into the harmonics (a 1 Omega one
-    /// of a symmetric bar at 1e-8 of 2 Omega at 1e4 lengths).
+    /// ([`rod_far_field_over_g`](super::rod::rod_far_field_over_g)): there the monopole does
+    /// not depend on the angle, and the rounding of the turned point would otherwise leak into
+    /// the harmonics (a 1 Omega one of a symmetric bar at 1e-8 of 2 Omega at 1e4 lengths).
     #[inline]
     pub fn closed_form_field_over_g_turned(
         &self,
@@ -136,8 +136,9 @@ impl Bar {
 
     /// The rod's far field, in the lab frame, where `model` is the rod and the point, at `p`
     /// in the bar's frame and at horizontal `offset` from the rotation centre in the lab's,
-    /// is far enough for it ([`rod_far_field_over_g`]); `None` elsewhere. The switch is
-    /// tested in the bar's frame, the series evaluated in the lab's.
+    /// is far enough for it ([`rod_far_field_over_g`](super::rod::rod_far_field_over_g));
+    /// `None` elsewhere. The switch is tested in the bar's frame, the series evaluated in the
+    /// lab's.
     #[inline]
     fn rod_far_field_turned(
         &self,

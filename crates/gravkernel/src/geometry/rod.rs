@@ -19,7 +19,7 @@ pub fn rod_field_over_g(a: f64, b: f64, mass: f64, p: [f64; 3]) -> [f64; 3] {
 /// quadrupole's, (h / R)^2 of the monopole): the rounding of the series itself, so that the
 /// angle-dependent part is as exact as its own rounding, and the field, monopole included, as
 /// exact as the closed form where the series takes over (the field does not jump there).
-const SERIES_TOLERANCE: f64 = 0.5 * f64::EPSILON;
+pub const SERIES_TOLERANCE: f64 = 0.5 * f64::EPSILON;
 
 /// Most terms l >= 1 the far-field series may take; where it would need more, the closed form
 /// is used. With 9 terms the series takes over beyond 3.85 rod lengths from the centre
@@ -84,9 +84,10 @@ impl RodFarField {
     }
 }
 
-/// The far field, as monopole and rest ([`RodFarField`]), of a thin rod of mass `mass` and half-length
-/// `half`, centred at the origin along the unit vector `u`, at `r` (any frame, the result in
-/// the same frame), kg/m^2; `None` where the series would need more than [`SERIES_MAX_TERMS`] terms.
+/// The far field, as monopole and rest ([`RodFarField`]), of a thin rod of mass `mass` and
+/// half-length `half`, centred at the origin along the unit vector `u`, at `r` (any frame,
+/// the result in the same frame), kg/m^2; `None` where the series would need more than
+/// [`SERIES_MAX_TERMS`] terms.
 ///
 /// The line mass's potential is -G m / R sum_l (h / R)^2l / (2l + 1) P_2l(t), t = u.r / R,
 /// and since grad (R^-(k+1) P_k(t)) = R^-(k+2) (P_k'(t) u - P_k+1'(t) r / R),
