@@ -127,15 +127,9 @@ pub fn body_field_limited(
     let centre_size = centre.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let field_at = |p: &[f64; 3]| -> [f64; 3] {
         if let Some(bar) = closed_form {
-            // Into the bar's frame, the closed form, and back out (a rotation about z).
-            let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
-            let q = [c * dx + s * dy, -s * dx + c * dy, p[2] - centre[2]];
-            let f = bar.closed_form_field_over_g(resolution.bar_model, q);
-            [
-                g * (c * f[0] - s * f[1]),
-                g * (s * f[0] + c * f[1]),
-                g * f[2],
-            ]
+            let offset = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+            let f = bar.closed_form_field_over_g_turned(resolution.bar_model, (s, c), offset);
+            f.map(|x| g * x)
         } else {
             let (f, nearest) = kernel::field_and_nearest_over_g(*p, &placed);
             let size = p.iter().fold(centre_size + extent, |a, v| a.max(v.abs()));
