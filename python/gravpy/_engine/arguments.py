@@ -31,7 +31,7 @@ import numpy.typing as npt
 
 from ..errors import ArgumentTypeError, InvalidValueError
 
-__all__ = ["checked", "check_fields"]
+__all__ = ["checked", "check_fields", "real_array"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -173,10 +173,33 @@ def _check(name: str, value: Any, hint: Any) -> Any:
     try:
         return _convert(value, hint)
     except _Mismatch as e:
-        shown = repr(value)
-        shown = shown if len(shown) <= 60 else shown[:57] + "..."
-        message = f"{name} = {shown} is not allowed: it must be {_describe(hint)}"
+        message = f"{name} = {_shown(value)} is not allowed: it must be {_describe(hint)}"
         raise (InvalidValueError if e.wrong_length else ArgumentTypeError)(message) from None
+
+
+def _shown(value: Any) -> str:
+    shown = repr(value)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
+
+
+def real_array(name: str, value: Any) -> npt.NDArray[np.float64]:
+    """``value`` as a float64 array, or :class:`~gravpy.errors.ArgumentTypeError` naming
+    ``name`` (text, complex numbers or other objects inside the array), or
+    :class:`~gravpy.errors.InvalidValueError` (a ragged nesting with no array shape).
+
+    The annotation ``ArrayLike`` only refuses text, a mapping or ``None`` at the top: what an
+    array holds is checked here, where the function makes its array, so that numpy's
+    conversion errors (which do not name the argument) never reach the caller.
+    """
+    try:
+        raw = np.asarray(value)
+    except ValueError:  # "inhomogeneous shape": a ragged nesting of sequences
+        raise InvalidValueError(f"{name} = {_shown(value)} is not allowed: its sequences must "
+                                "have equal lengths (an array shape)") from None
+    if raw.dtype.kind not in "iuf":  # booleans are not numbers here, as for ``float``
+        raise ArgumentTypeError(f"{name} = {_shown(value)} is not allowed: it must be real numbers "
+                                "(a number, a sequence or a numpy array)")
+    return np.asarray(raw, dtype=np.float64)
 
 
 def _hints(owner: Any, annotations: dict[str, Any]) -> dict[str, Any]:

@@ -10,7 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _gravpy
-from .arguments import checked
+from .arguments import checked, real_array
 from .limits import MAX_FIELD_POINTS, check_count
 from .resolution import Resolution
 from .setups import Bar, Cylinder, PointBody
@@ -74,8 +74,9 @@ def body_field(
         raise InvalidValueError(f"coordinates must be (x, y, z), got {len(coordinates)} arrays")
     if len(centre) != 3:
         raise InvalidValueError(f"centre must be (x, y, z) in m, got {len(centre)} values")
+    arrays = [real_array(f"coordinates[{i}]", c) for i, c in enumerate(coordinates)]
     try:
-        xyz = np.broadcast_arrays(*(np.asarray(c, dtype=np.float64) for c in coordinates))
+        xyz = np.broadcast_arrays(*arrays)
     except ValueError:
         shapes = [np.shape(c) for c in coordinates]
         raise InvalidValueError(f"coordinates: shapes {shapes} do not broadcast together") from None

@@ -8,8 +8,8 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _gravpy
-from .arguments import checked
-from .limits import MAX_FIELD_POINTS, check_count, sized_count
+from .arguments import checked, real_array
+from .limits import MAX_FIELD_POINTS, check_count, check_threads, sized_count
 from .resolution import Resolution
 from .setups import Setup, paper_setup
 from ..errors import InvalidValueError
@@ -53,7 +53,8 @@ def field(
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
     check_count("points (field points)", sized_count(points), MAX_FIELD_POINTS)
-    pts = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=np.float64)))
+    pts = np.ascontiguousarray(np.atleast_2d(real_array("points", points)))
+    check_threads(threads)
     if pts.ndim != 2 or pts.shape[1] != 3:
         raise InvalidValueError(f"points must have shape (N, 3) (x, y, z in m), got shape {pts.shape}")
     if angles_deg is not None and len(angles_deg) != s.rotor_count:

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-from typing import TYPE_CHECKING, Iterator, Sized
+import numbers
+from typing import TYPE_CHECKING, Iterator, Optional, Sized
 
 from ..errors import OutOfRangeError, TooLargeError
 
@@ -24,6 +25,7 @@ __all__ = [
     "MAX_FIELD_POINTS",
     "MAX_FORCE_EVALUATIONS",
     "MAX_TIME_STEPS",
+    "MAX_THREADS",
     "max_harmonic",
     "MAX_INTERACTIONS_PER_DISTANCE",
     "MAX_INTERACTIONS",
@@ -31,6 +33,7 @@ __all__ = [
     "forcing",
     "check_count",
     "check_harmonic",
+    "check_threads",
     "sized_count",
 ]
 
@@ -125,6 +128,24 @@ def check_harmonic(name: str, n: int, angles: int) -> None:
         raise OutOfRangeError(
             f"{name} = {n} is not allowed: it must be from 1 to {top}, below the Nyquist "
             f"harmonic angles/2 = {angles // 2} (more --angles / Resolution.angles allow more)"
+        )
+
+
+#: Most worker threads one call may ask for.
+MAX_THREADS = 1024
+
+
+def check_threads(threads: Optional[int]) -> None:
+    """Raise ``ValueError`` unless ``threads`` is ``None`` or an integer from 1 to
+    :data:`MAX_THREADS`.
+
+    The extension takes unsigned integers: a negative or huge count is caught here, where it
+    still gives an error naming the argument instead of pyo3's ``OverflowError``.
+    """
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
+                                or not 0 < threads <= MAX_THREADS):
+        raise OutOfRangeError(
+            f"threads = {threads!r} is not allowed: it must be an integer from 1 to {MAX_THREADS}"
         )
 
 

@@ -11,14 +11,14 @@ added inside, as in the harmonic path.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import ClassVar, Optional
 
 import numpy as np
 import numpy.typing as npt
 
 from .. import _gravpy
-from .arguments import checked
-from .limits import MAX_FORCE_EVALUATIONS, check_count
+from .arguments import check_fields, checked, real_array
+from .limits import MAX_FORCE_EVALUATIONS, check_count, check_threads
 from .resolution import Resolution
 from .setups import Setup, paper_setup
 from ..errors import InvalidValueError, OutOfRangeError
@@ -72,7 +72,8 @@ def modal_forces(
     """
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
-    angles = np.asarray(angles_deg, dtype=np.float64)
+    angles = real_array("angles_deg", angles_deg)
+    check_threads(threads)
     rotors = s.rotor_count
     if angles.ndim == 0 or angles.shape[-1] != rotors:
         raise InvalidValueError(
@@ -87,7 +88,7 @@ def modal_forces(
     return forces.reshape(angles.shape)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RotorSeries:
     """One rotor's modal force F(phi) as the trigonometric interpolant of its N angle samples.
 
@@ -105,11 +106,57 @@ class RotorSeries:
     phase_offset_deg : float
         The rotor's phase offset (its own plus the setup's misalignment), degrees; already
         inside ``coefficients``.
+
+    Raises
+    ------
+    ValueError
+        :class:`~gravpy.errors.ArgumentTypeError` for a field of the wrong type,
+        :class:`~gravpy.errors.InvalidValueError` for coefficients that are not 1-D of
+        length ``samples // 2 + 1``, :class:`~gravpy.errors.OutOfRangeError` for fewer than
+        2 samples or a coefficient or offset that is not finite.
+
+    Notes
+    -----
+    ``coefficients`` is stored as a read-only complex copy, so the value cannot change
+    under a frozen instance. Two series are equal (``==``) when their samples, offsets and
+    coefficients are all equal (:func:`numpy.array_equal`); a series is not hashable, as
+    its array is not.
     """
 
     coefficients: npt.NDArray[np.complex128]
     samples: int
     phase_offset_deg: float
+
+    #: Not hashable: equality compares arrays (as numpy arrays, which are not hashable).
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        raw = np.asarray(self.coefficients)
+        if raw.dtype.kind not in "iufc":
+            raise InvalidValueError(f"coefficients of dtype {raw.dtype} are not allowed: they must be numbers (N)")
+        if self.samples < 2:
+            raise OutOfRangeError(f"samples = {self.samples} is not allowed: it must be an integer of at least 2")
+        if raw.shape != (self.samples // 2 + 1,):
+            raise InvalidValueError(
+                f"coefficients has shape {raw.shape}: a series of {self.samples} samples needs "
+                f"the 1-D c_0 .. c_N/2, shape ({self.samples // 2 + 1},)"
+            )
+        if not np.all(np.isfinite(raw)):
+            raise OutOfRangeError("coefficients is not allowed: every coefficient must be finite (N)")
+        if not np.isfinite(self.phase_offset_deg):
+            raise OutOfRangeError(
+                f"phase_offset_deg = {self.phase_offset_deg!r} is not allowed: it must be finite (degrees)"
+            )
+        frozen = np.array(raw, dtype=np.complex128)  # a copy: the caller's array stays theirs
+        frozen.flags.writeable = False
+        object.__setattr__(self, "coefficients", frozen)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, RotorSeries):
+            return NotImplemented
+        return (self.samples == other.samples and self.phase_offset_deg == other.phase_offset_deg
+                and bool(np.array_equal(self.coefficients, other.coefficients)))
 
     @property
     def max_harmonic(self) -> int:
@@ -136,7 +183,14 @@ class RotorSeries:
         return weights * self.coefficients
 
     def eval(self, angle_deg: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """F at absolute angles ``angle_deg`` (degrees, any shape), N."""
+        """F at absolute angles ``angle_deg`` (degrees, any shape), N.
+
+        Raises
+        ------
+        ValueError
+            :class:`~gravpy.errors.ArgumentTypeError` when ``angle_deg`` is not real
+            numbers, :class:`~gravpy.errors.OutOfRangeError` when an angle is not finite.
+        """
         return self.eval_with_derivative(angle_deg)[0]
 
     def eval_with_derivative(
@@ -144,10 +198,13 @@ class RotorSeries:
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """(F, dF/dphi) at absolute angles ``angle_deg`` (degrees, any shape): N and N/rad.
 
-        dF/dt of a rotor turning at Omega (rad/s) is Omega dF/dphi.
+        dF/dt of a rotor turning at Omega (rad/s) is Omega dF/dphi. Raises as :meth:`eval`.
         """
-        phi = np.radians(np.asarray(angle_deg, dtype=np.float64))
-        check_count("angle_deg (evaluations)", phi.size, MAX_FORCE_EVALUATIONS)
+        angles = real_array("angle_deg", angle_deg)
+        check_count("angle_deg (evaluations)", angles.size, MAX_FORCE_EVALUATIONS)
+        if not np.all(np.isfinite(angles)):
+            raise OutOfRangeError("angle_deg is not allowed: every angle must be finite (degrees)")
+        phi = np.radians(angles)
         n = np.arange(len(self.coefficients))
         z = self._weighted() * np.exp(1j * np.multiply.outer(phi, n))
         return z.real.sum(axis=-1), -(n * z.imag).sum(axis=-1)
@@ -194,6 +251,7 @@ def rotor_series(
     """
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
+    check_threads(threads)
     raw = _gravpy.rotor_series(s.to_dict(), float(d0), res.to_dict(), threads, force)
     return [
         RotorSeries(

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import dataclasses
 import numbers
-import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union
 
@@ -19,11 +18,13 @@ from .limits import (
     check_cost,
     check_count,
     check_harmonic,
+    check_threads,
     forced,
     max_harmonic,
     sized_count,
 )
 from .. import _gravpy
+from .caller_warnings import warn_at_caller
 from .error_bar import NOISE_CONTENT, RELATIVE_WARNING, gamma_error_bar
 from ..errors import ArgumentTypeError, GravpyError, InvalidValueError, OutOfRangeError
 from .executors import ExecutorLike, check_executor, chunked, map_chunks
@@ -336,9 +337,7 @@ def sweep(
                 f"{resolution.angles // 2} (half the angle samples)"
             )
         harmonic_list.append(int(n))
-    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
-                                or not 0 < threads <= 1024):
-        raise OutOfRangeError(f"threads = {threads!r} is not allowed: it must be an integer from 1 to 1024")
+    check_threads(threads)
     # The extension takes unsigned integers: catch negative values here, where they still
     # give a ValueError naming the argument instead of an OverflowError.
     for n in harmonic_list:
@@ -395,11 +394,10 @@ def sweep(
             gamma_error = gamma_error + np.abs(fine.gamma - raw["gamma"])
         worst = float(np.max(gamma_error / np.abs(raw["gamma"])))
         if worst > tolerance:
-            warnings.warn(
+            warn_at_caller(
                 f"estimated relative error of Gamma is {worst:.2e}, above the tolerance "
                 f"{tolerance:.0e}: refine the resolution",
                 NumericalAccuracyWarning,
-                stacklevel=2,
             )
     elif gamma_error is not None and gamma_roundoff is not None:
         _guard(names, harmonic_list, distances, raw["gamma"], gamma_error, gamma_roundoff,
@@ -457,11 +455,10 @@ def _guard(names: list[str], harmonics: list[int], d0: FloatArray, gamma: Comple
         cause = ("round-off (cancellation in the far field)" if far[at]
                  else "discretisation (the resolution has not converged)")
         status = (" (the value is noise)" if far[at] else " (the value may be noise)") if rel >= 1.0 else ""
-        warnings.warn(
+        warn_at_caller(
             f"the numerical error bar of Gamma reaches {rel:.1e} of |Gamma| at {where(at)}{status}, "
             f"above the accuracy threshold {RELATIVE_WARNING:.0e}: mostly {cause}",
             NumericalAccuracyWarning,
-            stacklevel=3,
         )
 
 
