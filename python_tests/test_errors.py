@@ -90,3 +90,15 @@ def test_python_side_checks_raise_the_same_classes(paper: Setup, tmp_path: Any) 
         Setup(detector=paper.detector, bars=paper.bars[0])  # type: ignore[arg-type]
     with pytest.raises(errors.TooLargeError, match="cap"):
         gravpy.modal_forces(0.3, np.zeros((1_000_001, 2)), setup=paper)
+
+
+def test_a_file_that_cannot_be_written_is_an_output_file_error(tmp_path: Any) -> None:
+    """No gravkernel variant is about writing: a class of its own, not the GravpyError base."""
+    from gravpy.io.files import write_text
+
+    with pytest.raises(errors.OutputFileError, match="sweep file .*: is a folder, not a file") as info:
+        write_text(tmp_path, "x", what="sweep file")
+    assert type(info.value) is errors.OutputFileError
+    with pytest.raises(errors.OutputFileError, match="--out .*x.txt: cannot write it") as info:
+        write_text(tmp_path / "missing" / "x.txt", "x")
+    assert type(info.value) is errors.OutputFileError and isinstance(info.value, ValueError)

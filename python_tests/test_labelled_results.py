@@ -110,6 +110,25 @@ def test_sweep_netcdf_round_trip(result: gravpy.SweepResult, tmp_path: Path) -> 
     _assert_provenance(back.attrs, result.setup, result.resolution)
 
 
+def test_write_netcdf_refuses_what_is_not_a_dataset_and_names_path(result: gravpy.SweepResult,
+                                                                   tmp_path: Path) -> None:
+    from gravpy.errors import ArgumentTypeError, OutputFileError
+    from gravpy.io import write_netcdf
+
+    with pytest.raises(ArgumentTypeError, match="dataset = dict is not allowed: it must be an xarray.Dataset"):
+        write_netcdf(tmp_path / "r.nc", {"a": 1})
+    ds = result.to_xarray()
+    missing = tmp_path / "no" / "r.nc"
+    with pytest.raises(OutputFileError) as caught:
+        write_netcdf(str(missing), ds)
+    assert str(caught.value).startswith(f"path {missing}: cannot write it") and "--out" not in str(caught.value)
+    with pytest.raises(OutputFileError, match="path .*: is a folder, not a file"):
+        write_netcdf(tmp_path, ds)
+    write_netcdf(tmp_path / "r.nc", ds)  # a Path works, and the file reads back
+    with xr.open_dataset(tmp_path / "r.nc", engine="scipy") as back:
+        np.testing.assert_array_equal(back.gamma_real + 1j * back.gamma_imag, result.gamma)
+
+
 def test_sweep_dataframe_is_the_records(result: gravpy.SweepResult) -> None:
     df = result.to_dataframe()
     assert len(df) == len(CONFIGS) * len(HARMONICS) * len(D0)

@@ -20,7 +20,11 @@ gravkernel ``Error``          Python class
 ``NonFinite``                 :class:`NumericalError`
 ``Internal``                  :class:`InternalError` (a ``RuntimeError``: please report it)
 ``Interrupted``               ``KeyboardInterrupt``
+(none: Python only)           :class:`OutputFileError`
 ============================  =================================
+
+:class:`OutputFileError` has no gravkernel variant: gravkernel writes no files, and every
+file gravpy writes goes through its Python file layer (:mod:`gravpy.io`).
 
 An argument of the wrong type raises :class:`ArgumentTypeError`, which is both a ``TypeError``
 (what Python code expects of a wrong type) and a :class:`GravpyError`.
@@ -42,6 +46,7 @@ __all__ = [
     "ModeError",
     "NumericalError",
     "OutOfRangeError",
+    "OutputFileError",
     "OverlapError",
     "SetupError",
     "SetupFileError",
@@ -106,6 +111,12 @@ class ModeError(GravpyError):
 class InputFileError(GravpyError):
     """A file that cannot be read as what it should hold (setup TOML, sweep or measurement
     CSV); the message names the line or column where it can."""
+
+
+class OutputFileError(GravpyError):
+    """A file that cannot be written (a folder in its place, a missing or read-only folder, a
+    full disk); the message names the file and the reason, and the previous file, if any, is
+    intact. Python only: no gravkernel variant (gravkernel writes no files)."""
 
 
 class SetupFileError(InputFileError, SetupError):

@@ -234,7 +234,7 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
         if suffix in RESULT_FORMATS:
             write_results(args.out, out, {**provenance(setup, res), "command": command})
         elif suffix in NETCDF_FORMATS:
-            write_netcdf(args.out, args.labelled_result.to_xarray(), command=command)
+            write_netcdf(args.out, args.labelled_result.to_xarray(), command=command, what="--out")
     except KeyboardInterrupt:
         print(INTERRUPTED, file=sys.stderr)
         return INTERRUPTED_STATUS

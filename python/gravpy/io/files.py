@@ -5,7 +5,8 @@ A file is written to a temporary file in the same folder, flushed to disk, then 
 the target (:func:`os.replace` is atomic within one file system): a write that fails (disk
 full, a file-size limit, a read-only folder, Ctrl-C) leaves the previous file byte for byte,
 and the temporary file is removed. A file that cannot be read or written gives a
-``ValueError`` naming it and the reason, never a traceback from the OS layer.
+``ValueError`` naming it and the reason (:class:`~gravpy.errors.InputFileError` or
+:class:`~gravpy.errors.OutputFileError`), never a traceback from the OS layer.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import contextlib
 import os
 from pathlib import Path
 from typing import Iterator, Optional, Sequence, Union
-from ..errors import GravpyError, InputFileError
+from ..errors import InputFileError, OutputFileError
 
 __all__ = ["atomic_path", "read_text", "same_file_as", "write_bytes", "write_text"]
 
@@ -56,9 +57,8 @@ def read_text(path: PathLike, what: str) -> str:
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
-def _cannot_write(what: str, path: PathLike, e: OSError) -> GravpyError:
-    # No gravkernel variant is about writing: the base class (a ValueError, exit status 2).
-    return GravpyError(f"{what} {path}: cannot write it ({e.strerror or e})")
+def _cannot_write(what: str, path: PathLike, e: OSError) -> OutputFileError:
+    return OutputFileError(f"{what} {path}: cannot write it ({e.strerror or e})")
 
 
 @contextlib.contextmanager
@@ -84,12 +84,13 @@ def atomic_path(path: PathLike, *, what: str = "--out") -> Iterator[Path]:
 
     Raises
     ------
-    ValueError
-        ``{what} PATH: cannot write it (reason)`` when the file cannot be written.
+    gravpy.errors.OutputFileError
+        ``{what} PATH: cannot write it (reason)`` when the file cannot be written, or
+        ``{what} PATH: is a folder, not a file``.
     """
     target = Path(path)
     if target.is_dir():
-        raise GravpyError(f"{what} {path}: is a folder, not a file")
+        raise OutputFileError(f"{what} {path}: is a folder, not a file")
     tmp = target.with_name(f".{target.stem}.{os.urandom(4).hex()}.tmp{target.suffix}")
     try:
         # O_EXCL: never follow or reuse an existing entry; 0o666 & ~umask as open() would.

@@ -17,9 +17,11 @@ import numpy as np
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from .._gravpy import __version__
-from .files import atomic_path, write_text
+from .files import PathLike, atomic_path, write_text
+from .._engine.arguments import checked
 from .._engine.labelled import split_complex
-from ..errors import InvalidValueError
+from .._optional import require
+from ..errors import ArgumentTypeError, InvalidValueError
 
 __all__ = [
     "NETCDF_FORMATS",
@@ -156,7 +158,8 @@ def write_results(path: str, out: dict[str, Any], meta: dict[str, Any]) -> None:
     write_text(path, text.getvalue(), newline="")
 
 
-def write_netcdf(path: str, dataset: Any, *, command: Optional[str] = None) -> None:
+@checked
+def write_netcdf(path: PathLike, dataset: Any, *, command: Optional[str] = None, what: str = "path") -> None:
     """Write a labelled result to a NetCDF file, atomically (as every file gravpy writes).
 
     NetCDF3 through xarray's ``scipy`` engine, so that no netCDF4 library is needed; complex
@@ -165,21 +168,33 @@ def write_netcdf(path: str, dataset: Any, *, command: Optional[str] = None) -> N
 
     Parameters
     ----------
-    path : str
+    path : str or Path
         The file (``.nc``).
     dataset : xarray.Dataset
         What ``to_xarray()`` of a result returned.
     command : str, optional
         The command line, stored as the ``command`` attribute.
+    what : str
+        What names the file in an error message (the command line passes ``"--out"``).
 
     Raises
     ------
-    ValueError
-        ``--out PATH: cannot write it (reason)``; the previous file, if any, is intact.
+    gravpy.errors.ArgumentTypeError
+        When ``dataset`` is not an ``xarray.Dataset``.
+    gravpy.errors.OutputFileError
+        ``path PATH: cannot write it (reason)``; the previous file, if any, is intact.
+    gravpy._optional.MissingDependencyError
+        An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
     """
+    xr = require("xarray", extra="xarray", what="NetCDF output", verb="needs")
+    if not isinstance(dataset, xr.Dataset):
+        raise ArgumentTypeError(
+            f"dataset = {type(dataset).__name__} is not allowed: it must be an xarray.Dataset "
+            "(what a result's to_xarray() returns)"
+        )
     ds = split_complex(dataset)
     if command is not None:
         # A file name that is not UTF-8 reaches argv as surrogate escapes: keep them visible.
         ds.attrs["command"] = command.encode("utf-8", "backslashreplace").decode("utf-8")
-    with atomic_path(path) as tmp:
+    with atomic_path(path, what=what) as tmp:
         ds.to_netcdf(tmp, engine="scipy")
