@@ -50,10 +50,21 @@ def _cells(r: Any) -> list[tuple[int, int, int, str, int, float]]:
             for j, n in enumerate(r.harmonics) for k, d in enumerate(r.d0)]
 
 
+#: Variables whose unit differs from element to element (named by another variable): no
+#: ``units`` attribute, as CF has no per-element unit and a placeholder is not a unit.
+MIXED_UNITS = {"input_standard_uncertainty": "input_units"}
+
+
 def _assert_units(ds: Any) -> None:
     for name, var in {**ds.data_vars, **ds.coords}.items():
-        assert var.attrs.get("units"), name
+        if name in MIXED_UNITS:
+            assert "units" not in var.attrs and MIXED_UNITS[name] in var.attrs["long_name"], name
+        else:
+            assert var.attrs.get("units"), name
         assert var.attrs.get("long_name"), name
+    # Every dimension is used by a data variable (a coordinate alone is not a use).
+    used = {d for v in ds.data_vars.values() for d in v.dims}
+    assert set(ds.dims) <= used, set(ds.dims) - used
 
 
 def _assert_provenance(ds_attrs: Any, setup: Setup, resolution: Resolution) -> None:
@@ -83,7 +94,7 @@ def test_sweep_cells_by_label(result: gravpy.SweepResult) -> None:
         assert complex(ds.gamma.sel(cell)) == result.gamma[i, j, k]
         assert complex(ds.coefficient.sel(cell)) == result.coefficient[i, j, k]
         assert complex(ds.velocity.sel(cell)) == result.velocity[i, j, k]
-        assert float(ds.force_phase.sel(cell)) == result.force_phase[i, j, k]
+        assert float(ds.force_phase_deg.sel(cell)) == np.degrees(result.force_phase[i, j, k])
         assert float(ds.gamma_error.sel(cell)) == result.gamma_error[i, j, k]
         assert float(ds.static_force.sel(config=c, d0=d)) == result.static_force[i, k]
     # (distance, rotor, rotor harmonic): rotor 1's harmonic 2 at the second distance.
@@ -97,6 +108,9 @@ def test_sweep_units_and_provenance(result: gravpy.SweepResult) -> None:
     _assert_units(ds)
     assert ds.gamma.attrs["units"] == "kg m-2" and ds.d0.attrs["units"] == "m"
     assert ds.velocity.attrs["units"] == "m s-1" and ds.power.attrs["units"] == "W"
+    # The phase in degrees, under the name of the JSON record and the DataFrame column.
+    assert "force_phase" not in ds and ds.force_phase_deg.attrs["units"] == "degree"
+    assert "force_phase_deg" in result.records()[0]
     _assert_provenance(ds.attrs, result.setup, result.resolution)
     assert ds.attrs["detector_mode"] == "bending1"
 
@@ -138,6 +152,7 @@ def test_sweep_dataframe_is_the_records(result: gravpy.SweepResult) -> None:
         assert len(row) == 1
         assert row.gamma_abs.item() == abs(result.gamma[i, j, k])
         assert row.force_amplitude.item() == result.force_amplitude[i, j, k]
+        assert row.force_phase_deg.item() == float(result.to_xarray().force_phase_deg.sel(config=c, harmonic=n, d0=d))
     _assert_provenance(df.attrs, result.setup, result.resolution)
 
 
@@ -156,7 +171,9 @@ def test_table2_converts_as_a_whole_and_stays_a_list(fast: Resolution, tmp_path:
         assert float(ds.exponent.sel(cell)) == r.exponent
         assert float(ds.gamma.sel(cell)) == r.gamma and float(ds.r2.sel(cell)) == r.r2
         assert float(ds.paper_exponent.sel(cell)) == gravpy.PAPER_TABLE2[(r.config, r.harmonic)]
-    np.testing.assert_array_equal(ds.d0.values, d0)
+    # No d0 dimension (no variable runs over it): the distances of the fit are an attribute.
+    assert "d0" not in ds.dims and "d0" not in ds.coords
+    assert json.loads(ds.attrs["d0_m"]) == [float(d) for d in d0]
     _assert_units(ds)
     _assert_provenance(ds.attrs, gravpy.paper_setup(), fast)
     assert ds.attrs["fit_method"] == "nonlinear"
@@ -170,8 +187,11 @@ def test_convergence_study_converts_as_a_whole(fast: Resolution, tmp_path: Path)
     study = gravpy.convergence_study(d0=[0.3], harmonics=[2], configs=["CW-CCW"], resolution=fast)
     assert isinstance(study, list) and isinstance(study[0], gravpy.ConvergenceRow)
     ds = study.to_xarray()
+    # One name, "axis", in the Dataset, the DataFrame and the rows.
+    assert ds.max_rel_change.dims == ("axis",)
     for row in study:
-        assert float(ds.max_rel_change.sel(change=row.axis)) == row.max_rel_change
+        assert float(ds.max_rel_change.sel(axis=row.axis)) == row.max_rel_change
+    assert study.to_dataframe().axis.tolist() == list(ds.axis.values)
     _assert_units(ds)
     _assert_provenance(ds.attrs, gravpy.paper_setup(), fast)
     assert json.loads(ds.attrs["configs"]) == ["CW-CCW"] and json.loads(ds.attrs["d0_m"]) == [0.3]

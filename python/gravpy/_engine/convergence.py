@@ -77,7 +77,8 @@ class ConvergenceStudy(List[ConvergenceRow]):
         Returns
         -------
         xarray.Dataset
-            Dimension ``change`` (the coordinate names the resolution axis refined twofold,
+            Dimension ``axis`` (as the column of :meth:`to_dataframe` and the rows' field; the
+            coordinate names the resolution axis refined twofold,
             ``"coarsened"`` or ``"prism"``), variable ``max_rel_change`` (relative, units
             ``"1"``); attributes: ``gravpy_version``, ``setup`` and ``resolution`` (JSON),
             ``d0_m``, ``configs`` and ``harmonics`` (JSON). Every variable has ``units`` and

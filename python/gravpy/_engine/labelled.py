@@ -129,7 +129,7 @@ def provenance_attrs(setup: Optional[Setup], resolution: Optional[Resolution],
     return attrs
 
 
-def variable(dims: Sequence[str], values: Any, units: str, long_name: str,
+def variable(dims: Sequence[str], values: Any, units: Optional[str], long_name: str,
              **attrs: Any) -> tuple[tuple[str, ...], Any, dict[str, Any]]:
     """One Dataset variable as xarray takes it: ``(dims, values, attrs)`` with ``units`` and
     ``long_name`` (and ``attrs``) in its attributes.
@@ -140,8 +140,10 @@ def variable(dims: Sequence[str], values: Any, units: str, long_name: str,
         Its dimensions, in the order of the axes of ``values``.
     values : array_like
         Its values.
-    units : str
-        UDUNITS spelling (``"kg m-2"``, ``"m s-1"``; ``"1"`` for a plain number).
+    units : str or None
+        UDUNITS spelling (``"kg m-2"``, ``"m s-1"``; ``"1"`` for a plain number). ``None``
+        leaves the attribute out, for values whose unit differs along the variable (say so in
+        ``long_name``): CF allows no per-element unit, and a placeholder is not one.
     long_name : str
         What it is, in words.
     **attrs
@@ -151,7 +153,8 @@ def variable(dims: Sequence[str], values: Any, units: str, long_name: str,
     -------
     tuple
     """
-    return tuple(dims), np.asarray(values), {"units": units, "long_name": long_name, **attrs}
+    unit = {} if units is None else {"units": units}
+    return tuple(dims), np.asarray(values), {**unit, "long_name": long_name, **attrs}
 
 
 def dataset(data_vars: Mapping[str, Any], coords: Mapping[str, Any],
@@ -245,7 +248,8 @@ def sweep_dataset(result: Any) -> "xarray.Dataset":
                                 "Fourier coefficient c_n of the modal force (|F_n| = 2 |c_n|)"),
         "gamma": variable(grid, r.gamma, "kg m-2", "model coefficient Gamma = 2 c_n / (G m*)"),
         "force_amplitude": variable(grid, r.force_amplitude, "N", "modal force amplitude |F_n|"),
-        "force_phase": variable(grid, r.force_phase, "rad", "modal force phase arg c_n"),
+        # Degrees, under the name of the JSON and DataFrame column, so all three agree.
+        "force_phase_deg": variable(grid, np.degrees(r.force_phase), "degree", "modal force phase arg c_n"),
         "static_force": variable(("config", "d0"), r.static_force, "N",
                                  "static (n = 0) modal force of the turning bars"),
         "bar_coefficients": variable(("d0", "rotor", "rotor_harmonic"), r.bar_coefficients, "N",
@@ -257,11 +261,12 @@ def sweep_dataset(result: Any) -> "xarray.Dataset":
 
 def convergence_dataset(study: Any) -> "xarray.Dataset":
     """The Dataset of :meth:`gravpy.ConvergenceStudy.to_xarray` (documented there)."""
+    # "axis", as the rows' field, the DataFrame column and ``gravpy convergence --json``.
     changes = np.asarray([row.axis for row in study], dtype=object)
-    coords = {"change": variable(("change",), changes, "1",
-                                 "what changed: a resolution axis refined twofold, 'coarsened' "
-                                 "(every axis halved) or 'prism' (the bars' exact closed form)")}
-    data = {"max_rel_change": variable(("change",), [row.max_rel_change for row in study], "1",
+    coords = {"axis": variable(("axis",), changes, "1",
+                               "what changed: a resolution axis refined twofold, 'coarsened' "
+                               "(every axis halved) or 'prism' (the bars' exact closed form)")}
+    data = {"max_rel_change": variable(("axis",), [row.max_rel_change for row in study], "1",
                                        "largest relative change of Gamma over the grid")}
     return dataset(data, coords, convergence_dataset_attrs(study))
 

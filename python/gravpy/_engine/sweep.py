@@ -162,7 +162,7 @@ class SweepResult:
         Complex phasors stay complex (``coefficient``, ``gamma``, ``velocity``,
         ``bar_coefficients``): they are what Eq. 2 and superposition compute with, and
         ``abs()`` / ``numpy.angle`` give amplitude and phase; ``force_amplitude`` and
-        ``force_phase`` are there as real variables too. NetCDF has no complex type:
+        ``force_phase_deg`` are there as real variables too. NetCDF has no complex type:
         ``split_complex=True`` gives each complex variable ``x`` as ``x_real`` and ``x_imag``
         instead, and ``to_xarray(split_complex=True).to_netcdf(path, engine="scipy")`` writes
         it (what ``gravpy force --out result.nc`` does).
@@ -178,7 +178,7 @@ class SweepResult:
             Dimensions ``config`` (names), ``harmonic`` (n), ``d0`` (m), and for
             ``bar_coefficients`` also ``rotor`` and ``rotor_harmonic`` (0 to angles/2).
             Variables: ``coefficient`` (N), ``gamma`` (kg m-2), ``force_amplitude`` (N),
-            ``force_phase`` (rad), ``static_force`` (N, over config and d0),
+            ``force_phase_deg`` (degree, as in JSON and :meth:`to_dataframe`), ``static_force`` (N, over config and d0),
             ``bar_coefficients`` (N, over d0, rotor and rotor_harmonic), and where the result
             has them ``velocity`` (m s-1), ``displacement_amplitude`` (m), ``power`` (W),
             ``gamma_error`` and ``gamma_roundoff`` (kg m-2); each with ``units`` and

@@ -56,8 +56,9 @@ def _input_coords(inputs: Sequence[Any]) -> dict[str, Any]:
         "input_units": variable(("input",), np.asarray([input_unit(n) for n in names], dtype=object),
                                 "1", "unit of the input (and of its standard uncertainty)"),
         "input_standard_uncertainty": variable(
-            ("input",), [i.standard_uncertainty for i in inputs], "see input_units",
-            "standard uncertainty of the input, in its unit (input_units)"),
+            ("input",), [i.standard_uncertainty for i in inputs], None,
+            "standard uncertainty of the input, in the unit of input_units (which differs "
+            "from input to input, so there is no units attribute)"),
     }
 
 
@@ -195,7 +196,7 @@ def estimate_dataframe(e: Any) -> "pandas.DataFrame":
 
 
 def _table2_attrs(t: Any) -> dict[str, Any]:
-    return provenance_attrs(t.setup, t.resolution, fit_method=t.method)
+    return provenance_attrs(t.setup, t.resolution, fit_method=t.method, d0_m=[float(d) for d in t.d0])
 
 
 def table2_dataset(t: Any, paper: Mapping[tuple[str, int], float]) -> "xarray.Dataset":
@@ -209,8 +210,8 @@ def table2_dataset(t: Any, paper: Mapping[tuple[str, int], float]) -> "xarray.Da
         i, j = configs.index(r.config), harmonics.index(r.harmonic)
         cells["exponent"][i, j], cells["gamma"][i, j], cells["r2"][i, j] = r.exponent, r.gamma, r.r2
         cells["paper_exponent"][i, j] = paper.get((r.config, r.harmonic), np.nan)
-    coords = grid_coords(configs, harmonics, t.d0)
-    coords["d0"][2]["long_name"] = "distances of the fit"
+    # No d0 dimension: no variable runs over the distances; they are an attribute (d0_m).
+    coords = {k: v for k, v in grid_coords(configs, harmonics, t.d0).items() if k != "d0"}
     grid = ("config", "harmonic")
     data = {
         "exponent": variable(grid, cells["exponent"], "1", "power-law exponent a of |Gamma| = gamma / d0^a"),

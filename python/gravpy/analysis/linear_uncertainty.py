@@ -171,7 +171,8 @@ class LinearUncertaintyResult:
         -------
         xarray.Dataset
             Dimensions ``config``, ``harmonic``, ``d0`` (m) and ``input`` (with coordinates
-            ``input_group``, ``input_units``, ``input_standard_uncertainty``); every field of
+            ``input_group``, ``input_units``, ``input_standard_uncertainty``: in the unit of
+            ``input_units``, so without a ``units`` attribute); every field of
             the result, each with ``units`` and ``long_name`` (a sensitivity is per unit of
             its input, ``input_units``); attributes ``gravpy_version``, ``setup`` and
             ``resolution`` (JSON), ``method``, ``step`` and ``evaluations``.

@@ -98,11 +98,11 @@ class Table2(List[Table2Row]):
         Returns
         -------
         xarray.Dataset
-            Dimensions ``config`` and ``harmonic`` (and ``d0``, m: the distances of the fit);
-            variables ``exponent`` (a), ``gamma`` (the prefactor, kg m^(a-2)), ``r2`` and
-            ``paper_exponent`` (the paper's a, NaN where it has none), each with ``units`` and
-            ``long_name``; attributes ``gravpy_version``, ``setup`` and ``resolution`` (JSON)
-            and ``fit_method``.
+            Dimensions ``config`` and ``harmonic``; variables ``exponent`` (a), ``gamma``
+            (the prefactor, kg m^(a-2)), ``r2`` and ``paper_exponent`` (the paper's a, NaN
+            where it has none), each with ``units`` and ``long_name``; attributes
+            ``gravpy_version``, ``setup`` and ``resolution`` (JSON), ``fit_method`` and
+            ``d0_m`` (JSON: the distances of the fit, m).
 
         Raises
         ------

@@ -360,7 +360,8 @@ class UncertaintyResult:
         -------
         xarray.Dataset
             Dimensions ``config``, ``harmonic``, ``d0`` (m), ``input`` (coordinates
-            ``input_group``, ``input_units``, ``input_standard_uncertainty``) and ``sample``;
+            ``input_group``, ``input_units``, ``input_standard_uncertainty``: in the unit of
+            ``input_units``, so without a ``units`` attribute) and ``sample``;
             every field with ``units`` and ``long_name``; the provenance (``setup`` and
             ``resolution`` as JSON, ``samples``, ``seed``, ...) in the attributes.
 
