@@ -75,7 +75,7 @@ def test_series_eval_refuses_text_and_non_finite_angles(series: gravpy.RotorSeri
     ({"coefficients": np.ones(1), "samples": 1, "phase_offset_deg": 0.0}, errors.OutOfRangeError, "samples = 1"),
     ({"coefficients": np.ones(3), "samples": 4.0, "phase_offset_deg": 0.0}, errors.ArgumentTypeError, "samples"),
     ({"coefficients": [1.0, 2.0], "samples": 2, "phase_offset_deg": 0.0}, errors.ArgumentTypeError, "coefficients"),
-    ({"coefficients": np.array(["a", "b"]), "samples": 2, "phase_offset_deg": 0.0}, errors.InvalidValueError,
+    ({"coefficients": np.array(["a", "b"]), "samples": 2, "phase_offset_deg": 0.0}, errors.ArgumentTypeError,
      "numbers"),
 ])
 def test_rotor_series_checks_its_fields(fields: dict[str, Any], cls: type[Exception], words: str) -> None:

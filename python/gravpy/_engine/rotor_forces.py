@@ -11,7 +11,7 @@ added inside, as in the harmonic path.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Optional
+from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -21,7 +21,7 @@ from .arguments import check_fields, checked, real_array
 from .limits import MAX_FORCE_EVALUATIONS, check_count, check_threads
 from .resolution import Resolution
 from .setups import Setup, paper_setup
-from ..errors import InvalidValueError, OutOfRangeError
+from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 
 __all__ = ["RotorSeries", "modal_forces", "rotor_series"]
 
@@ -127,14 +127,14 @@ class RotorSeries:
     samples: int
     phase_offset_deg: float
 
-    #: Not hashable: equality compares arrays (as numpy arrays, which are not hashable).
-    __hash__: ClassVar[None]  # type: ignore[assignment]
+    #: Not hashable: equality compares arrays, and numpy arrays are not hashable.
+    __hash__ = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         check_fields(self)
         raw = np.asarray(self.coefficients)
         if raw.dtype.kind not in "iufc":
-            raise InvalidValueError(f"coefficients of dtype {raw.dtype} are not allowed: they must be numbers (N)")
+            raise ArgumentTypeError(f"coefficients of dtype {raw.dtype} are not allowed: they must be numbers (N)")
         if self.samples < 2:
             raise OutOfRangeError(f"samples = {self.samples} is not allowed: it must be an integer of at least 2")
         if raw.shape != (self.samples // 2 + 1,):
