@@ -168,6 +168,28 @@ def test_a_point_on_a_point_mass_is_refused_by_name() -> None:
         gravpy.body_field(body, ([1.0, 0.1], [0.0, 0.0], [0.0, 0.0]))
 
 
+def test_a_point_on_a_turned_or_moved_point_mass_is_refused_despite_rounding() -> None:
+    # Turned by 90 deg the mass at x = 0.1 lands at (6e-18, 0.1, 0); moved by 0.2 it lands at
+    # 0.30000000000000004. The plain sum gave ~1e24 m/s^2 there instead of an error.
+    body = PointBody(x_points=(0.1, -0.1), y_points=(0.0, 0.0), z_points=(0.0, 0.0),
+                     masses=(1.0, 1.0), x=0.0)
+    with pytest.raises(gravpy.errors.SingularPointError, match=r"points\[0\]"):
+        gravpy.body_field(body, ([0.0], [0.1], [0.0]), angle_deg=90.0)
+    with pytest.raises(gravpy.errors.SingularPointError, match=r"points\[0\]"):
+        gravpy.body_field(body, ([0.3], [0.0], [0.0]), centre=(0.2, 0.0, 0.0))
+
+
+def test_a_bare_body_is_named_body_and_its_cost_is_bounded() -> None:
+    bad = dataclasses.replace(BAR, mass=-1.0)
+    with pytest.raises(gravpy.errors.OutOfRangeError, match=r"body\.mass") as err:
+        gravpy.body_field(bad, (1.0, 1.0, 1.0))
+    assert "bars[0]" not in str(err.value)
+    r = gravpy.Resolution.default().replace(bar_length=gravpy.AxisRule(10000, 50))
+    many = np.linspace(1.0, 2.0, 10**6)  # 10^6 points x over 10^6 masses: over the budget
+    with pytest.raises(gravpy.errors.TooLargeError, match="force"):
+        gravpy.body_field(BAR, (many, 0.5, 0.0), model="points", resolution=r)
+
+
 def test_body_field_refuses_bad_coordinates_and_models() -> None:
     with pytest.raises(ValueError, match="broadcast"):
         gravpy.body_field(BAR, (np.zeros(2), np.zeros(3), 0.0))

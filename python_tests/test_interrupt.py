@@ -56,6 +56,32 @@ def test_ctrl_c_stops_a_long_sweep_within_a_second_or_two() -> None:
     assert latency < 5.0
 
 
+LONG_BODY_FIELD = textwrap.dedent(
+    """
+    import sys, numpy as np, gravpy
+    bar = gravpy.paper_setup().bars[0]
+    r = gravpy.Resolution.default().replace(bar_length=gravpy.AxisRule(100, 6))
+    x = np.linspace(1.0, 2.0, 10**6)
+    print("started", flush=True)
+    try:
+        gravpy.body_field(bar, (x, 0.5, 0.0), model="points", resolution=r, force=True)
+        print("finished", flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(130)
+    """
+)
+
+
+def test_ctrl_c_stops_a_long_body_field() -> None:
+    # About a minute of work on two cores (10^6 points x 9600 point masses); before the fix the
+    # interrupt was lost and the call ran to its end.
+    rc, out, err, latency = _interrupt([sys.executable, "-c", LONG_BODY_FIELD], "started")
+    assert rc == 130, (out, err)
+    assert "interrupted" in out
+    assert latency < 5.0
+
+
 #: The CLI entry point, saying when its start-up imports are done: on a loaded machine they can
 #: take seconds, and a Ctrl-C that early is not what this test is about.
 CLI = "import sys; from gravpy import cli; cli.build_parser(); print('started', flush=True); sys.exit(cli.main())"

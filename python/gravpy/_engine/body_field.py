@@ -11,7 +11,7 @@ import numpy.typing as npt
 
 from .. import _gravpy
 from .arguments import checked, real_array
-from .limits import MAX_FIELD_POINTS, check_count
+from .limits import MAX_FIELD_POINTS, check_count, check_threads
 from .resolution import Resolution
 from .setups import Bar, Cylinder, PointBody
 from ..errors import ArgumentTypeError, InvalidValueError
@@ -29,12 +29,17 @@ def body_field(
     model: Optional[Literal["points", "prism", "rod"]] = None,
     resolution: Optional[Resolution] = None,
     gravitational_constant: float = _gravpy.G_CODATA_2018,
+    threads: Optional[int] = None,
+    force: bool = False,
 ) -> npt.NDArray[np.float64]:
     """Gravitational acceleration of a bare body at arbitrary points.
 
     The body is turned by ``angle_deg`` about its vertical rotation axis, which is placed at
     ``centre``; its own placement fields (``x``, ``y``, ``z``) are not used. A point inside a
-    prism gets the exact interior field; a point on a point mass raises ``ValueError``.
+    prism gets the exact interior field; a point on a point mass (up to the rounding of the
+    coordinates) raises :class:`~gravpy.errors.SingularPointError`. The call stops on Ctrl-C
+    within milliseconds, and refuses work over the budget of :func:`gravpy.sweep` before it
+    starts (``force=True`` runs it anyway).
 
     Parameters
     ----------
@@ -54,6 +59,10 @@ def body_field(
         The point-mass rules (:meth:`Resolution.default` when omitted).
     gravitational_constant : float
         G, m^3 kg^-1 s^-2 (CODATA 2018 by default).
+    threads : int, optional
+        Worker threads (default: one per core); the result does not depend on it.
+    force : bool
+        Compute even when the cost estimate is over the budget.
 
     Returns
     -------
@@ -68,6 +77,7 @@ def body_field(
     >>> g.shape
     (3, 2)
     """
+    check_threads(threads)
     if not isinstance(body, (Bar, Cylinder, PointBody)):
         raise ArgumentTypeError(f"body must be a gravpy.Bar, Cylinder or PointBody, got {type(body).__name__}")
     if len(coordinates) != 3:
@@ -94,5 +104,5 @@ def body_field(
     points = np.ascontiguousarray(np.stack([c.ravel() for c in xyz], axis=-1))
     axis = (float(centre[0]), float(centre[1]), float(centre[2]))
     field = _gravpy.body_field(table, points, float(np.radians(angle_deg)), axis, res.to_dict(),
-                               float(gravitational_constant))
+                               float(gravitational_constant), threads=threads, force=bool(force))
     return np.ascontiguousarray(field.T).reshape((3, *shape))
