@@ -416,14 +416,14 @@ fn engine_field_has_no_1_omega_and_a_2_omega_within_its_own_rounding() {
 }
 
 #[test]
-fn the_modal_force_of_the_rod_keeps_1_omega_at_the_rounding_of_its_2_omega() {
+fn the_modal_force_of_the_rod_has_no_1_omega_and_2_omega_at_its_rounding() {
     // Through the modal force (`bar_coefficients`, every angle computed). Its node terms
     // cancel: a free-free mode ignores a uniform field and its gradient, so the modal force
     // is (L_d / d)^2 of the terms. The monopole's terms, the same at every angle, are summed
     // apart from the terms that turn, whose rounding alone then bounds both harmonics:
     // 2 Omega matches the sum over the nodes of their weights times the 60-digit-exact
-    // 2 Omega of the series' rest within it, and 1 Omega, which symmetry forces to zero, stays
-    // under it (1e-12 of 2 Omega at 300 lengths). Summed together, the monopole's rounding
+    // 2 Omega of the series' rest within it, and 1 Omega, which symmetry forces to zero, is
+    // below 1e-12 of 2 Omega at every distance. Summed together, the monopole's rounding
     // made 2 Omega 1e-6 off at 300 lengths and noise at 1e4.
     let (setup, res) = paper_bar(BarModel::Rod);
     let engine = Engine::new(setup.clone(), res).unwrap();
@@ -474,8 +474,8 @@ fn the_modal_force_of_the_rod_keeps_1_omega_at_the_rounding_of_its_2_omega() {
             error <= (floor / want.norm()).max(1e-10),
             "{lengths}: {error:.2e}"
         );
-        if lengths <= 300.0 {
-            assert!(ratio < 1e-12, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
-        }
+        // The engine's sample angles are half-turn symmetric to the bit (`sample_sin_cos`),
+        // so the turning terms a half turn apart are the same bits: no 1 Omega at all.
+        assert!(ratio < 1e-12, "{lengths}: 1 Omega / 2 Omega = {ratio:.2e}");
     }
 }

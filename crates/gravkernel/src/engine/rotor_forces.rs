@@ -57,7 +57,7 @@ impl Engine {
                         .sum();
                     g * total
                 } else {
-                    g * self.closed_form_sum(k, centre, own, &never)
+                    g * self.closed_form_sum(k, centre, own.sin_cos(), &never)
                 }
             })
             .collect();

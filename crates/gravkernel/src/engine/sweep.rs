@@ -63,6 +63,18 @@ pub struct Sweep {
     angles: usize,
 }
 
+/// Sine and cosine of sample angle 2 pi j / n, those of j + n/2 (n even) being the exact
+/// negatives of those of j. A half-turn-symmetric bar's closed-form samples a half turn apart
+/// are then the same bits (its far field is even in the bar's direction), so its odd
+/// harmonics are exactly zero, not the rounding of two evaluations of sin and cos.
+pub(super) fn sample_sin_cos(j: usize, n: usize) -> (f64, f64) {
+    if n.is_multiple_of(2) && j >= n / 2 {
+        let (s, c) = sample_sin_cos(j - n / 2, n);
+        return (-s, -c);
+    }
+    (2.0 * std::f64::consts::PI * j as f64 / n as f64).sin_cos()
+}
+
 /// Largest harmonic resolved by `angles` samples per turn: the highest below the Nyquist
 /// harmonic angles / 2, whose DFT bin is real (it cannot carry a phase) and aliased.
 pub fn max_harmonic(angles: usize) -> usize {
@@ -300,7 +312,7 @@ impl Engine {
                     }
                     g * total
                 } else {
-                    g * self.closed_form_sum(k, centre, angle, cancel)
+                    g * self.closed_form_sum(k, centre, sample_sin_cos(j, n), cancel)
                 }
             })
             .collect();
@@ -325,18 +337,18 @@ impl Engine {
         Ok(samples)
     }
 
-    /// The projected sum for bar `k` at `centre` turned by `angle`, from the bar's closed-form
-    /// field: each node is taken into the bar's frame, and the field back out of it. Checks
-    /// `cancel` every [`CLOSED_FORM_PIECE`] nodes (the sum is then meaningless: 0).
+    /// The projected sum for bar `k` at `centre` turned by the angle of sine and cosine
+    /// `(s, c)`, from the bar's closed-form field: each node is taken into the bar's frame, and
+    /// the field back out of it. Checks `cancel` every [`CLOSED_FORM_PIECE`] nodes (the sum is
+    /// then meaningless: 0).
     pub(super) fn closed_form_sum(
         &self,
         k: usize,
         centre: [f64; 3],
-        angle: f64,
+        (s, c): (f64, f64),
         cancel: &AtomicBool,
     ) -> f64 {
         let bar = &self.setup.bars[k];
-        let (s, c) = angle.sin_cos();
         let model = self.resolution.bar_model;
         let nodes = &self.nodes;
         // The far-field switch per node only where a node can be far from the rod, so that the
