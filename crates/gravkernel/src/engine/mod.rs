@@ -5,6 +5,7 @@
 //! Depends on the kernel, the setup, the geometry, the detector and the numerics.
 
 pub mod body_field;
+mod closed_form;
 pub mod configuration;
 pub mod field;
 pub mod grid;
