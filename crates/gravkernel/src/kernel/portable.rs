@@ -117,18 +117,5 @@ pub fn field_and_nearest_over_g(point: [f64; 3], sources: &PointCloud) -> ([f64;
 
 /// Gravitational acceleration divided by G at `point` from `sources`, kg/m^2.
 pub fn field_over_g(point: [f64; 3], sources: &PointCloud) -> [f64; 3] {
-    let mut g = [0.0; 3];
-    for e in 0..sources.len() {
-        let d = [
-            sources.x[e] - point[0],
-            sources.y[e] - point[1],
-            sources.z[e] - point[2],
-        ];
-        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let s = sources.m[e] / (r2 * r2.sqrt());
-        for k in 0..3 {
-            g[k] += s * d[k];
-        }
-    }
-    g
+    field_and_nearest_over_g(point, sources).0
 }
