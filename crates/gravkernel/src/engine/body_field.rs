@@ -96,8 +96,8 @@ pub fn body_field_limited(
     };
     // A bare body is named `body`, not by the index of a setup it is not in.
     match source {
-        FieldSource::Bar(bar) => bar.validate(0).map_err(|e| bare(e, "bars[0]."))?,
-        FieldSource::Body(body) => body.validate(0).map_err(|e| bare(e, "bodies[0]."))?,
+        FieldSource::Bar(bar) => bar.validate_as("body")?,
+        FieldSource::Body(body) => body.validate_as("body")?,
     }
     let cloud = match (source, closed_form) {
         (_, Some(_)) => PointCloud::default(),
@@ -158,32 +158,4 @@ pub fn body_field_limited(
         });
     }
     Ok(values)
-}
-
-/// `e` with the field names of a setup's first rotor (`prefix`) renamed to `body.`.
-fn bare(e: Error, prefix: &str) -> Error {
-    let rename = |field: String| match field.strip_prefix(prefix) {
-        Some(rest) => format!("body.{rest}"),
-        None => field,
-    };
-    match e {
-        Error::OutOfRange {
-            field,
-            value,
-            allowed,
-        } => Error::OutOfRange {
-            field: rename(field),
-            value,
-            allowed,
-        },
-        Error::Invalid { field, reason } => Error::Invalid {
-            field: rename(field),
-            reason,
-        },
-        Error::Missing { field, requirement } => Error::Missing {
-            field: rename(field),
-            requirement,
-        },
-        other => other,
-    }
 }

@@ -34,7 +34,12 @@ pub struct Bar {
 impl Bar {
     /// Checks the fields; errors name `bars[index].<field>`.
     pub fn validate(&self, index: usize) -> Result<()> {
-        let f = |name: &str| format!("bars[{index}].{name}");
+        self.validate_as(&format!("bars[{index}]"))
+    }
+
+    /// Checks the fields; errors name `<name>.<field>` (`body` for a bar outside a setup).
+    pub fn validate_as(&self, name: &str) -> Result<()> {
+        let f = |field: &str| format!("{name}.{field}");
         check_positive(&f("length"), self.length, "m")?;
         check_positive(&f("width"), self.width, "m")?;
         check_positive(&f("height"), self.height, "m")?;

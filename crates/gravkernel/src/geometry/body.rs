@@ -71,13 +71,18 @@ pub struct Body {
 impl Body {
     /// Checks the fields; errors name `bodies[index].<field>`.
     pub fn validate(&self, index: usize) -> Result<()> {
-        let f = |name: &str| format!("bodies[{index}].{name}");
+        self.validate_as(&format!("bodies[{index}]"))
+    }
+
+    /// Checks the fields; errors name `<name>.<field>` (`body` for a body outside a setup).
+    pub fn validate_as(&self, name: &str) -> Result<()> {
+        let f = |field: &str| format!("{name}.{field}");
         check_finite(&f("x"), self.x, "m")?;
         check_finite(&f("y"), self.y, "m")?;
         check_finite(&f("z"), self.z, "m")?;
         check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")?;
         match self.shape.kind() {
-            Kind::Cylinder(cylinder) => cylinder.validate(index),
+            Kind::Cylinder(cylinder) => cylinder.validate_as(name),
             Kind::Points(cloud) => cloud.validate_as_body(f),
         }
     }

@@ -30,8 +30,8 @@ pub(super) struct Cylinder<'a> {
 }
 
 impl Cylinder<'_> {
-    /// Checks the disc and its holes; errors name `bodies[index].<field>`.
-    pub fn validate(&self, index: usize) -> Result<()> {
+    /// Checks the disc and its holes; errors name `<name>.<field>` (`bodies[i]` in a setup).
+    pub fn validate_as(&self, name: &str) -> Result<()> {
         let Cylinder {
             radius,
             inner_radius,
@@ -39,7 +39,7 @@ impl Cylinder<'_> {
             density,
             holes,
         } = *self;
-        let f = |name: &str| format!("bodies[{index}].{name}");
+        let f = |field: &str| format!("{name}.{field}");
         check_positive(&f("radius"), *radius, "m")?;
         check_positive(&f("height"), *height, "m")?;
         check_positive(&f("density"), *density, "kg/m^3")?;
@@ -51,7 +51,7 @@ impl Cylinder<'_> {
             });
         }
         for (h, hole) in holes.iter().enumerate() {
-            let g = |name: &str| format!("bodies[{index}].holes[{h}].{name}");
+            let g = |field: &str| format!("{name}.holes[{h}].{field}");
             // Overlapping holes would remove the shared material twice.
             for (e, other) in holes.iter().enumerate().take(h) {
                 let (a, b) = (hole.angle, other.angle);
