@@ -8,7 +8,7 @@
 #[non_exhaustive]
 pub enum Error {
     /// A number outside its allowed range (this includes NaN and infinity).
-    #[error("{field} = {value} is not allowed: it must be {allowed}")]
+    #[error("{field} = {} is not allowed: it must be {allowed}", Shown(*.value))]
     OutOfRange {
         /// Dotted name of the field, e.g. `bars[0].mass`.
         field: String,
@@ -161,5 +161,49 @@ pub(crate) fn check_count(field: &str, value: usize, lo: usize, hi: usize) -> Re
             value: value as f64,
             allowed: format!("an integer from {lo} to {hi}"),
         })
+    }
+}
+
+/// A value as an error message shows it: as Rust prints it, except that a magnitude of 1e16
+/// or more is in exponent form (`1e300`, not three hundred digits).
+struct Shown(f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.is_finite() && self.0.abs() >= 1e16 {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Error;
+
+    #[test]
+    fn a_huge_value_is_shown_in_exponent_form_and_others_as_given() {
+        let e = |value: f64| {
+            Error::OutOfRange {
+                field: "d0".into(),
+                value,
+                allowed: "at most 1e7 m".into(),
+            }
+            .to_string()
+        };
+        assert_eq!(
+            e(1e300),
+            "d0 = 1e300 is not allowed: it must be at most 1e7 m"
+        );
+        assert_eq!(e(0.3), "d0 = 0.3 is not allowed: it must be at most 1e7 m");
+        assert_eq!(
+            e(f64::NAN),
+            "d0 = NaN is not allowed: it must be at most 1e7 m"
+        );
+        assert_eq!(
+            e(-2e20),
+            "d0 = -2e20 is not allowed: it must be at most 1e7 m"
+        );
     }
 }
