@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from typing import Any
 
 import pytest
 
@@ -66,3 +67,30 @@ def test_help_imports_neither_numpy_nor_the_commands() -> None:
     assert p.returncode == 0, p.stderr
     assert p.stdout == _top_help.TEXT
     assert p.stderr.strip() == "[]"
+
+
+def _registered(parser: object) -> dict[str, object]:
+    sub = next(a for a in parser._actions if a.dest == "command")  # type: ignore[attr-defined]
+    return dict(sub.choices)
+
+
+def test_each_command_builds_the_same_parser_alone() -> None:
+    """A command's run builds its own module's parsers only (gravpy.cli.app._COMMAND_MODULES):
+    the table lists every command the modules register, and a command's parser built alone
+    has the same options and defaults as in the whole parser."""
+    from gravpy.cli import app
+
+    whole = _registered(app.build_parser())
+    listed = [c for commands in app._COMMAND_MODULES.values() for c in commands]
+    assert listed == list(whole)  # every command, once, in the order of gravpy --help
+    for command in listed:
+        alone = _registered(app.build_parser(command))
+        assert list(alone) == [c for cs in app._COMMAND_MODULES.values() if command in cs
+                               for c in cs]
+        assert alone[command].format_help() == whole[command].format_help()  # type: ignore[attr-defined]
+        assert _defaults(alone[command]) == _defaults(whole[command])
+
+
+def _defaults(parser: Any) -> dict[str, Any]:
+    """Every option's default, and what ``set_defaults`` gave (the command's run function)."""
+    return {**{a.dest: a.default for a in parser._actions}, **parser._defaults}

@@ -114,7 +114,7 @@ CTRL_C_AT_START_UP = {
     "building-the-parser": (
         "import sys\n"
         "import gravpy.cli.app as app\n"
-        "def interrupted():\n"
+        "def interrupted(*args):\n"
         "    raise KeyboardInterrupt\n"
         "app.build_parser = interrupted\n"
         "from gravpy.cli import main\n"

@@ -8,6 +8,7 @@ stderr and exit with status 2; Ctrl-C exits with 130. Neither prints a traceback
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import shlex
@@ -24,7 +25,6 @@ from .._optional import check
 from ..io.files import same_file_as
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS, json_safe, provenance, write_netcdf, write_results
 from ..io.setup_file import load_setup
-from . import analysis, convergence, dynamics, forces, plots, setups
 from .output import configure_streams, one_line
 from .processes import (
     INTERRUPTED,
@@ -45,8 +45,17 @@ __all__ = ["main", "build_parser"]
 #: accepts with ``set_defaults(out_formats=(...))``. A command whose result converts to an
 #: ``xarray.Dataset`` also accepts ``--out FILE.nc`` (``RESULT_FORMATS + NETCDF_FORMATS``) and
 #: stores that result as ``args.labelled_result``, which is written as NetCDF. They are
-#: registered in this order, which is the order of ``gravpy --help``.
-_COMMAND_MODULES = (forces, analysis, convergence, dynamics, plots, setups)
+#: registered in this order, which is the order of ``gravpy --help``, and each is listed with
+#: the commands it registers (a test checks the lists): a command's run imports and registers
+#: its own module only, which saves building 18 parsers and importing what they need.
+_COMMAND_MODULES: dict[str, tuple[str, ...]] = {
+    "forces": ("table2", "force", "spectrum"),
+    "analysis": ("uncertainty", "budget", "fit-sdof", "estimate-g"),
+    "convergence": ("convergence",),
+    "dynamics": ("jitter", "modes", "energy"),
+    "plots": ("plot",),
+    "setups": ("setup",),
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -93,8 +102,9 @@ def _common_options() -> _Parser:
     return common
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``gravpy`` command."""
+def build_parser(command: Optional[str] = None) -> argparse.ArgumentParser:
+    """The argument parser of the ``gravpy`` command; with ``command``, of that command alone
+    (a name that is no command gives the whole parser)."""
     parser = _Parser(
         prog="gravpy",
         description="Dynamic Newtonian gravity between rotating bars and a resonant beam detector.",
@@ -102,8 +112,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"gravpy {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     common = _common_options()
-    for module in _COMMAND_MODULES:
-        module.register(sub, common)
+    modules = [m for m, commands in _COMMAND_MODULES.items() if command in commands]
+    for name in modules or _COMMAND_MODULES:
+        importlib.import_module(f"{__package__}.{name}").register(sub, common)
     return parser
 
 
@@ -194,7 +205,8 @@ def _main(argv: Optional[Sequence[str]]) -> int:
     repeated = sum(1 for a in given if a == "--d0" or a.startswith("--d0="))
     if repeated > MAX_D0_COUNT:
         return _error(f"--d0 is given {repeated} times: more than {MAX_D0_COUNT} distances, the cap")
-    parser = build_parser()
+    # The first argument names the command (the top level has no option that takes a value).
+    parser = build_parser(given[0] if given else None)
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help(sys.stderr)
