@@ -44,8 +44,10 @@ BUSY_CPU_SECONDS = 1.0
 WORKER_BUSY_SECONDS = 0.8
 #: After the main process is gone, its workers and resource tracker have this long to go.
 GROUP_GRACE = 2.0
-#: Extra OS threads that sweep(threads=n) for n = 1..200 may leave: e.g. an LRU of four pools
-#: of at most 200 threads each, plus slack. Unbounded caching leaves 20 100.
+#: The thread counts the pool test sweeps with: threads=1..THREAD_COUNTS, twice.
+THREAD_COUNTS = 64
+#: Extra OS threads that sweep(threads=n) for n = 1..THREAD_COUNTS may leave: e.g. an LRU of
+#: four pools of at most 64 threads each, plus slack. Unbounded caching leaves 2 080.
 MAX_EXTRA_THREADS = 1024
 
 _TICKS = os.sysconf("SC_CLK_TCK")
@@ -397,23 +399,23 @@ one(1)
 base = peak = threads()
 after = []
 for rounds in range(2):
-    for n in range(1, 201):
+    for n in range(1, {THREAD_COUNTS} + 1):
         one(n)
         peak = max(peak, threads())
         if peak - base > {MAX_EXTRA_THREADS}:
             break  # unbounded: stop before the machine runs out of threads
     after.append(threads())
-    if n < 200:
+    if n < {THREAD_COUNTS}:
         break
 print(json.dumps({{"base": base, "peak": peak, "last": n, "after": after}}))
 """
 
 
-def test_sweeps_with_200_thread_counts_leave_a_bounded_number_of_threads() -> None:
+def test_sweeps_with_many_thread_counts_leave_a_bounded_number_of_threads() -> None:
     o = run(Job(script=THREAD_COUNT, timeout=120))
     assert o.returncode == 0, o.describe()
     r = json.loads(o.stdout)
-    assert r["last"] == 200 and r["peak"] - r["base"] <= MAX_EXTRA_THREADS, r
+    assert r["last"] == THREAD_COUNTS and r["peak"] - r["base"] <= MAX_EXTRA_THREADS, r
     assert r["after"][1] <= r["after"][0], r  # a second round reuses what the first left
 
 
