@@ -7,6 +7,7 @@ import concurrent.futures
 import dataclasses
 import multiprocessing
 import threading
+import warnings
 from typing import Any, Iterator
 
 import numpy as np
@@ -14,6 +15,7 @@ import pytest
 
 import gravpy
 from gravpy._engine import executors
+from gravpy._engine.caller_warnings import NumericalAccuracyWarning
 from gravpy._engine.sweep import chunked_sweep
 from gravpy.analysis.uncertainty import model_uncertainty
 
@@ -132,3 +134,43 @@ def test_qmc_and_sweep_on_a_dask_local_cluster_are_bit_identical(
     d0 = np.linspace(0.3, 0.6, 5)
     _same_sweep(gravpy.sweep(d0=d0, resolution=COARSE),
                 chunked_sweep(d0=d0, resolution=COARSE, executor=dask_client, chunk_size=2))
+
+
+def _warnings_of(call: Any) -> tuple[list[str], Any]:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = call()
+    return [str(w.message) for w in caught if issubclass(w.category, NumericalAccuracyWarning)], result
+
+
+def _refusal_of(call: Any) -> str:
+    with pytest.raises(gravpy.errors.GravpyError) as refused:
+        call()
+    return str(refused.value)
+
+
+def test_the_error_bar_warns_and_refuses_once_whatever_ran_the_chunks() -> None:
+    """The warnings and refusals of the error bar are the local sweep's, once for the whole
+    sweep, when chunks of it ran elsewhere: in worker processes, a chunk's warning would not
+    reach the caller, and each chunk would name its own worst entry."""
+    d0 = np.linspace(0.3, 0.6, 7)
+    far = [0.3, 2e4, 1e4]  # the far field's round-off noise: the worst at 1e4 m, in the last chunk
+    local_warnings, local = _warnings_of(lambda: gravpy.sweep(d0=d0, resolution=COARSE))
+    assert len(local_warnings) == 1  # the coarse resolution has not converged
+    local_refusal = _refusal_of(lambda: gravpy.sweep(d0=far, configs=["CW-CCW"], harmonics=[2]))
+    assert local_refusal.startswith("d0 = 10000 m")
+    forced_warnings, _ = _warnings_of(
+        lambda: gravpy.sweep(d0=far, configs=["CW-CCW"], harmonics=[2], force=True))
+    spawn = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=spawn) as processes, \
+            concurrent.futures.ThreadPoolExecutor(2) as threads:
+        for pool in (processes, threads):
+            split_warnings, split = _warnings_of(
+                lambda: chunked_sweep(d0=d0, resolution=COARSE, executor=pool, chunk_size=2))
+            assert split_warnings == local_warnings, pool
+            assert np.array_equal(split.gamma_error, local.gamma_error), pool
+            far_options: dict[str, Any] = dict(d0=far, configs=["CW-CCW"], harmonics=[2],
+                                               executor=pool, chunk_size=1)
+            assert _refusal_of(lambda: chunked_sweep(**far_options)) == local_refusal, pool
+            forced_split, _ = _warnings_of(lambda: chunked_sweep(**far_options, force=True))
+            assert forced_split == forced_warnings, pool

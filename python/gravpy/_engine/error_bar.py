@@ -209,9 +209,10 @@ def unresolved(setup: dict[str, Any], distances: FloatArray, resolution: Resolut
     return mask, nearest, spacing
 
 
-def _warn_unresolved(mask: Any, clearance: FloatArray, spacing: float, names: list[str],
-                    harmonics: list[int], distances: FloatArray) -> None:
+def warn_unresolved(setup: dict[str, Any], distances: FloatArray, resolution: Resolution,
+                    names: list[str], harmonics: list[int]) -> None:
     """The warning of :func:`unresolved`'s entries (no error bound), once for all of them."""
+    mask, clearance, spacing = unresolved(setup, distances, resolution, names, harmonics)
     if not np.any(mask):
         return
     i, j, k = (int(x) for x in np.unravel_index(int(np.argmax(mask)), mask.shape))
@@ -245,7 +246,7 @@ def gamma_error_bar(
     mode_name: Optional[str],
     samples: Optional[tuple[FloatArray, FloatArray]],
     quadrature: bool = True,
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+) -> tuple[FloatArray, FloatArray]:
     """The error bar of ``raw["gamma"]`` (configuration, harmonic, distance), kg/m^2.
 
     Parameters
@@ -260,29 +261,20 @@ def gamma_error_bar(
 
     Returns
     -------
-    error, roundoff, content : ndarray
-        The whole error bar, its round-off part alone, and the harmonic content it is judged
-        against: 2 / (G m*) times the sum over the turning rotors of their largest harmonic
-        n >= 1 (a harmonic zero by symmetry is known to be zero within the bar; a far-field
-        one whose content is itself below the round-off is noise).
+    error, roundoff : ndarray
+        The whole error bar (``inf`` where :func:`unresolved`: no bound), and its round-off
+        part alone.
     """
     gamma = np.asarray(raw["gamma"])
-    coefficient = np.asarray(raw["coefficient"])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratios = np.abs(gamma) / np.abs(coefficient)
-    finite = ratios[np.isfinite(ratios)]
-    scale = float(finite.max()) if finite.size else 0.0  # Gamma = 2 c_n / (G m*): one constant
+    scale = _gamma_scale(gamma, np.asarray(raw["coefficient"]))
     per_rotor_round = _roundoff(raw, resolution.angles)
     per_rotor_alias = _aliasing(raw["bar_coefficients"], harmonics, resolution.angles)
-    largest = np.abs(np.asarray(raw["bar_coefficients"]))[:, :, 1:].max(axis=2, initial=0.0)
     roundoff = np.zeros(gamma.shape)
     aliasing = np.zeros(gamma.shape)
-    content = np.zeros(gamma.shape)
     for i, name in enumerate(names):
         turning = np.asarray(_turning(name), dtype=np.float64)
         roundoff[i] = scale * (per_rotor_round @ turning)[None, :]
         aliasing[i] = scale * np.einsum("drh,r->hd", per_rotor_alias, turning)
-        content[i] = 2.0 * scale * (largest @ turning)[None, :]
     error = roundoff + aliasing
     if quadrature:
         def run(res: Resolution) -> Any:
@@ -296,8 +288,30 @@ def gamma_error_bar(
             two = coarse.replace(**{axis: AxisRule(2, 1)})
             error = error + QUADRATURE_SAFETY * MIDPOINT_FACTOR * np.abs(run(two) - level1)
     # A point body the quadrature cannot resolve: no bound (with the full estimate too, whose
-    # twofold refinement cannot resolve it either), and one warning naming it.
-    mask, clearance, spacing = unresolved(setup, distances, resolution, names, harmonics)
-    _warn_unresolved(mask, clearance, spacing, names, harmonics, distances)
+    # twofold refinement cannot resolve it either); the sweep warns once (warn_unresolved).
+    mask, _, _ = unresolved(setup, distances, resolution, names, harmonics)
     error = np.where(mask, np.inf, error)
-    return np.asarray(error), np.asarray(roundoff), np.asarray(content)
+    return np.asarray(error), np.asarray(roundoff)
+
+
+def _gamma_scale(gamma: Any, coefficient: Any) -> float:
+    """2 / (G m*): Gamma = 2 c_n / (G m*) is one constant times c_n (paper Eq. 2)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = np.abs(gamma) / np.abs(coefficient)
+    finite = ratios[np.isfinite(ratios)]
+    return float(finite.max()) if finite.size else 0.0
+
+
+def harmonic_content(gamma: Any, coefficient: Any, bar_coefficients: Any,
+                     names: list[str]) -> FloatArray:
+    """The harmonic content the error bar is judged against, per (configuration, harmonic,
+    distance): 2 / (G m*) times the sum over the turning rotors of their largest harmonic
+    n >= 1 (a harmonic zero by symmetry is known to be zero within the bar; a far-field one
+    whose content is itself below the round-off is noise)."""
+    gamma = np.asarray(gamma)
+    scale = _gamma_scale(gamma, np.asarray(coefficient))
+    largest = np.abs(np.asarray(bar_coefficients))[:, :, 1:].max(axis=2, initial=0.0)
+    content = np.zeros(gamma.shape)
+    for i, name in enumerate(names):
+        content[i] = 2.0 * scale * (largest @ np.asarray(_turning(name), dtype=np.float64))[None, :]
+    return content

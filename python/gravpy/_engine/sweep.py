@@ -24,10 +24,11 @@ from .limits import (
     sized_count,
 )
 from .. import _gravpy
-from .caller_warnings import NumericalAccuracyWarning, warn_at_caller
-from .error_bar import NOISE_CONTENT, RELATIVE_WARNING, gamma_error_bar
-from ..errors import ArgumentTypeError, GravpyError, InvalidValueError, OutOfRangeError
+from .caller_warnings import NumericalAccuracyWarning
+from .error_bar import gamma_error_bar
+from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 from .executors import ExecutorLike, check_executor, chunked, map_chunks
+from .precision_guard import check_precision
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
 
@@ -312,6 +313,27 @@ def sweep(
             executor=executor, threads=threads, progress=progress, mode=mode,
             error_estimate=error_estimate, tolerance=tolerance, force=force, error_bar=error_bar,
         )
+    result = _local_sweep(setup, d0, configs, harmonics, resolution, threads, progress, mode,
+                          error_estimate, error_bar)
+    check_precision(result, error_estimate, tolerance, force or forced())
+    return result
+
+
+def _local_sweep(
+    setup: Optional[Setup],
+    d0: Union[float, Sequence[float], FloatArray],
+    configs: Optional[Sequence[str]],
+    harmonics: Union[int, Sequence[int]],
+    resolution: Optional[Resolution],
+    threads: Optional[int],
+    progress: bool,
+    mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]],
+    error_estimate: bool,
+    error_bar: bool,
+) -> SweepResult:
+    """:func:`sweep` in this process, with its error bar but without the warnings and
+    refusals it drives (:func:`_check_precision`, which the caller runs once over the whole
+    sweep, also when chunks of it ran on an executor)."""
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
     if not isinstance(setup, Setup):
@@ -377,7 +399,7 @@ def sweep(
     gamma_error: Optional[FloatArray] = None
     gamma_roundoff: Optional[FloatArray] = None
     if error_bar or error_estimate:
-        gamma_error, gamma_roundoff, content = gamma_error_bar(
+        gamma_error, gamma_roundoff = gamma_error_bar(
             setup.to_dict(), distances, resolution, names, harmonic_list, raw, threads,
             mode_name, samples, quadrature=not error_estimate,
         )
@@ -388,19 +410,6 @@ def sweep(
                          resolution=resolution.refined(axis), threads=threads, mode=mode,
                          error_bar=False)
             gamma_error = gamma_error + np.abs(fine.gamma - raw["gamma"])
-        # An infinite bar (no bound) was warned about by gamma_error_bar.
-        with np.errstate(divide="ignore", invalid="ignore"):
-            relative = np.where(np.isinf(gamma_error), 0.0, gamma_error / np.abs(raw["gamma"]))
-        worst = float(np.max(relative))
-        if worst > tolerance:
-            warn_at_caller(
-                f"estimated relative error of Gamma is {worst:.2e}, above the tolerance "
-                f"{tolerance:.0e}: refine the resolution",
-                NumericalAccuracyWarning,
-            )
-    elif gamma_error is not None and gamma_roundoff is not None:
-        _guard(names, harmonic_list, distances, raw["gamma"], gamma_error, gamma_roundoff,
-               content, force or forced())
     return SweepResult(
         setup=setup,
         resolution=resolution,
@@ -422,46 +431,6 @@ def sweep(
     )
 
 
-def _guard(names: list[str], harmonics: list[int], d0: FloatArray, gamma: ComplexArray,
-           error: FloatArray, roundoff: FloatArray, content: FloatArray, force: bool) -> None:
-    """The default-on precision guard (docs/design.md, "Error model"): refuse round-off noise
-    unless forced, warn above the threshold. Entries without a bound (an infinite bar, warned
-    about by :func:`~gravpy._engine.error_bar.gamma_error_bar`) are left out."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        relative = np.where(np.isinf(error), 0.0, np.where(error > 0, error / np.abs(gamma), 0.0))
-    far = roundoff >= 0.5 * error
-
-    def where(index: tuple[int, ...]) -> str:
-        i, j, k = index
-        return f"{names[i]}, n = {harmonics[j]}, d0 = {float(d0[k]):g} m"
-
-    # Refused: round-off at or above the value where it also swamps the rotors' harmonic
-    # content (the far field). A harmonic that symmetry makes zero is zero within its bar, and
-    # a quadrature indicator above the value comes from coarser rules (pessimistic before
-    # they converge): both are warned about, not refused.
-    noise = (relative >= 1.0) & far & (roundoff >= NOISE_CONTENT * content)
-    if noise.any() and not force:
-        at = tuple(int(x) for x in np.unravel_index(int(np.argmax(np.where(noise, relative, 0.0))),
-                                                    relative.shape))
-        raise GravpyError(
-            f"d0 = {float(d0[at[2]]):g} m: the numerical error bar of Gamma ({where(at)}) is "
-            f"{float(error[at]):.2e} kg/m^2, at least |Gamma| = {abs(complex(gamma[at])):.2e}: "
-            "the result is noise from round-off (cancellation in the far field), below any "
-            "precision; use a smaller d0, or pass --force (force=True) to report it anyway"
-        )
-    at = tuple(int(x) for x in np.unravel_index(int(np.argmax(relative)), relative.shape))
-    rel = float(relative[at])
-    if rel > RELATIVE_WARNING:
-        cause = ("round-off (cancellation in the far field)" if far[at]
-                 else "discretisation (the resolution has not converged)")
-        status = (" (the value is noise)" if far[at] else " (the value may be noise)") if rel >= 1.0 else ""
-        warn_at_caller(
-            f"the numerical error bar of Gamma reaches {rel:.1e} of |Gamma| at {where(at)}{status}, "
-            f"above the accuracy threshold {RELATIVE_WARNING:.0e}: mostly {cause}",
-            NumericalAccuracyWarning,
-        )
-
-
 # --- sweeps on an executor ---------------------------------------------------------------
 
 
@@ -479,15 +448,14 @@ class _SweepTask:
 
 
 def _sweep_worker(task: _SweepTask) -> SweepResult:
-    """Run one chunk (top level, so every executor can pickle it)."""
-    return sweep(
-        Setup.from_dict(task.setup),
-        list(task.d0),
-        configs=task.configs,
-        harmonics=task.harmonics,
-        resolution=Resolution.from_dict(task.resolution),
-        threads=task.threads,
-        **task.options,
+    """Run one chunk (top level, so every executor can pickle it), without the warnings and
+    refusals of the error bar: the caller runs them once over all chunks (a worker's
+    warnings would not reach it from another process)."""
+    return _local_sweep(
+        Setup.from_dict(task.setup), list(task.d0), task.configs, task.harmonics,
+        Resolution.from_dict(task.resolution), task.threads, False,
+        task.options.get("mode", "bending1"), bool(task.options.get("error_estimate", False)),
+        bool(task.options.get("error_bar", True)),
     )
 
 
@@ -574,6 +542,8 @@ def chunked_sweep(
         _sweep_worker, tasks, executor=executor, progress=progress,
         desc="gravpy sweep", sizes=[len(rg) for rg in ranges], unit="d0",
     )
-    result = _concatenate(parts)
     # The parts rebuilt setup and resolution from dicts: hand back the caller's objects.
-    return dataclasses.replace(result, setup=s, resolution=r)
+    result = dataclasses.replace(_concatenate(parts), setup=s, resolution=r)
+    check_precision(result, bool(options.get("error_estimate", False)),
+                     float(options.get("tolerance", 1e-4)), bool(options.get("force", False)) or forced())
+    return result
