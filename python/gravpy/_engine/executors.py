@@ -17,10 +17,9 @@ function of its input, so the result is bit-identical whichever executor ran it.
 
 from __future__ import annotations
 
-import concurrent.futures
 import importlib
 import time
-from typing import Any, Callable, Generic, Optional, Sequence, TypeVar, Union
+from typing import TYPE_CHECKING, Any, Callable, Generic, Optional, Sequence, TypeVar, Union
 
 from .interrupts import interrupted_since
 from ..errors import InvalidValueError, OutOfRangeError
@@ -30,9 +29,14 @@ __all__ = ["ExecutorLike", "is_dask_client", "check_executor", "map_chunks", "ch
 T = TypeVar("T")
 R = TypeVar("R")
 
+if TYPE_CHECKING:
+    # At run time concurrent.futures is imported only once an executor is given: a local
+    # sweep (every CLI command without --workers) does without it.
+    import concurrent.futures
+
 #: What ``executor=`` accepts: ``None`` (local), a ``concurrent.futures.Executor`` or a
 #: ``dask.distributed.Client`` (typed loosely: dask is an optional dependency).
-ExecutorLike = Union[None, concurrent.futures.Executor, Any]
+ExecutorLike = Union[None, "concurrent.futures.Executor", Any]
 
 
 def is_dask_client(executor: object) -> bool:
@@ -43,7 +47,11 @@ def is_dask_client(executor: object) -> bool:
 
 def check_executor(executor: object) -> None:
     """Raise ``TypeError`` unless ``executor`` is something :func:`map_chunks` runs on."""
-    if executor is None or isinstance(executor, concurrent.futures.Executor):
+    if executor is None:
+        return
+    import concurrent.futures
+
+    if isinstance(executor, concurrent.futures.Executor):
         return
     if is_dask_client(executor):
         return
@@ -113,6 +121,8 @@ def map_chunks(
             return out
         if is_dask_client(executor):
             return _map_dask(fn, chunks, executor, bar, weights)
+        import concurrent.futures
+
         assert isinstance(executor, concurrent.futures.Executor)
         return _map_futures(fn, chunks, executor, bar, weights)
     finally:
@@ -141,6 +151,8 @@ def _map_futures(
     bar: Any,
     weights: list[int],
 ) -> list[R]:
+    import concurrent.futures
+
     task = _UnlessInterrupted(fn, time.time())
     futures = [executor.submit(task, c) for c in chunks]
     index = {f: i for i, f in enumerate(futures)}

@@ -6,7 +6,6 @@ worker)."""
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import signal
 import sys
@@ -32,6 +31,11 @@ def ignore_sigint() -> None:
 def stop_workers() -> None:
     """Terminate this process's worker processes (multiprocessing children) and reap them;
     multiprocessing's resource tracker exits by itself when this process ends."""
+    # Looked up, not imported (this runs in a signal handler, and a command without workers
+    # never imports multiprocessing, 15 ms of its start-up): not imported, no workers.
+    multiprocessing = sys.modules.get("multiprocessing")
+    if multiprocessing is None:
+        return
     children = multiprocessing.active_children()
     for child in children:
         child.terminate()
