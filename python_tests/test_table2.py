@@ -106,8 +106,9 @@ def test_table2_exponents_match_curve_fit() -> None:
 
 def test_import_and_table2_leave_scipy_matplotlib_and_tqdm_unimported() -> None:
     """The fast path: ``import gravpy`` and a whole ``gravpy table2 --model 1d`` run without
-    importing scipy, matplotlib or tqdm (they are imported only where used), numpy.ma, or
-    the analyses of the other commands (their CLI modules import them when they run)."""
+    importing scipy, matplotlib or tqdm (they are imported only where used), numpy.ma,
+    multiprocessing and concurrent.futures (for workers and executors), or the other commands'
+    modules and analyses (each command's run imports its own)."""
     import subprocess
     import sys
 
@@ -115,7 +116,9 @@ def test_import_and_table2_leave_scipy_matplotlib_and_tqdm_unimported() -> None:
         "import contextlib, io, sys\n"
         "heavy = ('scipy', 'matplotlib', 'tqdm', 'numpy.ma', 'gravpy.analysis.estimate',\n"
         "         'gravpy.analysis.sdof', 'gravpy.analysis.uncertainty', 'gravpy.analysis.budget',\n"
-        "         'gravpy.io.measurements', 'gravpy.io.sweeps')\n"
+        "         'gravpy.io.measurements', 'gravpy.io.sweeps', 'multiprocessing',\n"
+        "         'concurrent.futures', 'gravpy.cli.plots', 'gravpy.cli.dynamics',\n"
+        "         'gravpy.cli.analysis', 'gravpy.cli.convergence', 'gravpy.cli.setups')\n"
         "import gravpy\n"
         "print(sorted(m for m in heavy if m in sys.modules))\n"
         "from gravpy.cli import main\n"
