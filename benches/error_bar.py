@@ -3,12 +3,13 @@
     python benches/error_bar.py            # cost on the Table 2 sweep, honesty over 6 seeds
     python benches/error_bar.py --quick    # one seed
 
-Cost: the 31-distance Table 2 sweep at the default resolution, one thread, CPU time, with and
-without the bar (interleaved; the round-off scale inside the extension is not switched off by
+Cost: the 31-distance Table 2 sweep at the default resolution (3D and 1D detector models), one
+thread, CPU time, with and without the bar (interleaved; the round-off scale inside the extension is not switched off by
 ``error_bar=False``, so compare the extension against a build without it for that part).
 Honesty: the random cases of ``python_tests/test_error_bar.py`` (run from the repository
 root), the fraction where the bar covers the error against a run refined twofold on every
-axis, the fraction where it covers it or declares the value noise, and the median ratio.
+axis, the fraction where it covers it or declares the value noise, the fraction without a
+bound, and the coverage and median ratio of the finite bars.
 """
 
 from __future__ import annotations
@@ -25,34 +26,40 @@ import gravpy
 
 
 def cost(repeats: int) -> None:
-    """Print the CPU time of the Table 2 sweep with and without the error bar."""
+    """Print the CPU time of the Table 2 sweep with and without the error bar, per model."""
     d = np.linspace(0.3, 0.6, 31)
-    gravpy.sweep(d0=d[:2], threads=1)
-    on, off = [], []
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        for _ in range(repeats):
-            t = time.process_time()
-            gravpy.sweep(d0=d, threads=1, error_bar=False)
-            off.append(time.process_time() - t)
-            t = time.process_time()
-            gravpy.sweep(d0=d, threads=1)
-            on.append(time.process_time() - t)
-    print(f"Table 2 sweep (31 d0, 8 configs, n = 2, 4), one thread, CPU s: without the bar "
-          f"{np.median(off):.3f}, with {np.median(on):.3f} (medians of {repeats}): "
-          f"+{100 * (np.median(on) / np.median(off) - 1):.1f} %")
+    for model in ("3d", "1d"):
+        res = gravpy.Resolution.default().replace(model=model)
+        gravpy.sweep(d0=d[:2], threads=1, resolution=res)
+        on, off = [], []
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            for _ in range(repeats):
+                t = time.process_time()
+                gravpy.sweep(d0=d, threads=1, resolution=res, error_bar=False)
+                off.append(time.process_time() - t)
+                t = time.process_time()
+                gravpy.sweep(d0=d, threads=1, resolution=res)
+                on.append(time.process_time() - t)
+        print(f"Table 2 sweep ({model} model, 31 d0, 8 configs, n = 2, 4), one thread, CPU s: "
+              f"without the bar {np.median(off):.3f}, with {np.median(on):.3f} (medians of "
+              f"{repeats}): +{100 * (np.median(on) / np.median(off) - 1):.1f} %")
 
 
 def honesty(seeds: list[int], cases: int) -> None:
-    """Print the coverage and the median overestimate over random cases, per seed."""
+    """Print the coverage, the share without a bound and the median overestimate of the finite
+    bars over random cases, per seed."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python_tests"))
     from test_error_bar import _honesty_ratios
 
     for seed in seeds:
-        ratios, unknown = _honesty_ratios(cases, seed)
+        ratios, unknown, infinite, _ = _honesty_ratios(cases, seed)
+        finite = ~infinite
         print(f"seed {seed}: {cases} cases, bound >= observed {100 * np.mean(ratios >= 1):.1f} %, "
-              f"or declared noise {100 * np.mean((ratios >= 1) | unknown):.1f} %, median "
-              f"bound/observed {np.median(ratios[np.isfinite(ratios)]):.1f}")
+              f"or declared noise {100 * np.mean((ratios >= 1) | unknown):.1f} %; no bound "
+              f"{100 * np.mean(infinite):.1f} %; finite bars cover "
+              f"{100 * np.mean(ratios[finite] >= 1):.1f} %, median bound/observed "
+              f"{np.median(ratios[finite & np.isfinite(ratios)]):.1f}")
 
 
 def main() -> None:
