@@ -64,11 +64,15 @@ python3 -m venv target/wheel-venv
 target/wheel-venv/bin/python -m pip install --quiet --disable-pip-version-check "$wheel"
 (cd target && wheel-venv/bin/gravpy table2 --d0-count 7 | tail -n 3)
 
-stage "mypy --strict and stubtest"
-python3 -m mypy
-python3 -m mypy.stubtest gravpy._gravpy
+# mypy and stubtest (one core, about 30 s) run beside the next two stages, which use one core
+# too; their output follows the site's, and a failure stops the run there.
+typecheck_log="target/typecheck.log"
+(python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy) > "$typecheck_log" 2>&1 &
+typecheck_pid=$!
+# Not left running if a stage fails or the run is interrupted meanwhile.
+trap 'kill "$typecheck_pid" 2>/dev/null || true' EXIT
 
-stage "generated docs up to date, and the tutorial runs"
+stage "generated docs up to date, and the tutorial runs (mypy --strict and stubtest beside it)"
 python3 scripts/gen_docs.py --check
 tutorial_out="$(mktemp -d)"
 python3 docs/tutorial.py --out "$tutorial_out" > "$tutorial_out/log" || { cat "$tutorial_out/log"; exit 1; }
@@ -79,6 +83,13 @@ stage "documentation site: sphinx-build -W (API reference, guide, design, galler
 rm -rf "$docs_out"  # a fresh build: an incremental one would not repeat the warnings of unchanged pages
 python3 -m sphinx -W -q -b html docs "$docs_out"
 echo "site in $docs_out/index.html"
+
+stage "mypy --strict and stubtest: their result"
+typecheck_status=0
+wait "$typecheck_pid" || typecheck_status=$?
+trap - EXIT
+cat "$typecheck_log"
+[ "$typecheck_status" -eq 0 ]
 
 stage "pytest on up to 4 processes (last, so that its summary closes the run)"
 # The package lives in python/, not at the root, so this tests the installed wheel. Most tests
