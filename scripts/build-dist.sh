@@ -6,8 +6,9 @@
 # - a wheel for CPython >= 3.9 (one abi3 wheel for every version) with a manylinux_2_17
 #   (manylinux2014) platform tag, so that pip installs it on any x86-64 Linux with glibc >= 2.17.
 #   The extension is linked against that old glibc by zig (the `ziglang` package from PyPI,
-#   through maturin's --zig), which needs neither docker nor a manylinux image; it is built
-#   with the `dist` profile (fat LTO) and stripped;
+#   through scripts/zigcc-manylinux2014.sh, which keeps the system's libgcc_s as the
+#   unwinder), which needs neither docker nor a manylinux image; it is built with the `dist`
+#   profile (fat LTO) and stripped;
 # - a source distribution (sdist), from which pip builds the same package with Rust >= 1.89;
 # - `twine check --strict` on both (metadata and README render as PyPI would), and
 #   `auditwheel show` on the wheel (which glibc symbol versions it needs, hence which tag).
@@ -40,16 +41,19 @@ if ! "$tools/bin/python" -c "import maturin, ziglang, twine, auditwheel" 2>/dev/
     "maturin>=1.9.4,<2" "ziglang>=0.13" "twine>=6.1" "auditwheel>=6.1"
 fi
 maturin="$tools/bin/maturin"
-# maturin finds zig as `python -m ziglang` of the interpreter on PATH.
 export PATH="$tools/bin:$PATH"
 
 # Only this build's artifacts are checked below.
 rm -f "$out"/gravpy-*.whl "$out"/gravpy-*.tar.gz
 
-step "wheel: abi3, manylinux_2_17 through zig, profile dist, stripped"
-CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/dist}" "$maturin" build \
-  --profile dist --strip --zig --compatibility manylinux2014 \
-  --compression-level 9 --out "$out"
+step "wheel: abi3, manylinux_2_17 through zig (unwinding through libgcc_s), profile dist, stripped"
+# Not maturin's --zig: it links zig's own unwinder into the extension, which glibc's
+# pthread_exit cannot unwind through (see scripts/zigcc-manylinux2014.sh).
+CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/dist}" \
+  CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_LINKER="$PWD/scripts/zigcc-manylinux2014.sh" \
+  GRAVPY_ZIG_PYTHON="$tools/bin/python" \
+  "$maturin" build --profile dist --strip --target x86_64-unknown-linux-gnu \
+  --compatibility manylinux2014 --compression-level 9 --out "$out"
 
 step "sdist"
 "$maturin" sdist --out "$out"

@@ -232,4 +232,3 @@ __all__ = [
 
 # Ctrl-C stops computations on worker threads too (see gravpy._engine.interrupts).
 _interrupts.install_sigint_handler()
-_interrupts.install_exit_hook()

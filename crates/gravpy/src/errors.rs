@@ -1,7 +1,6 @@
 //! Error conversion at the boundary: gravkernel errors become Python exceptions, and no Rust
 //! panic crosses into Python.
 
-use crate::shutdown;
 use gravkernel::cancel::CancelToken;
 use gravkernel::Error;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
@@ -99,8 +98,7 @@ const SIGNAL_POLL: Duration = Duration::from_millis(25);
 /// of `gravpy` bumps it, so that calls on other threads than the main one stop too), it sets
 /// the cancel flag that `work` checks, waits for it to stop, and returns the
 /// `KeyboardInterrupt`. So a long computation stops within milliseconds, and a short one
-/// returns as soon as it is done (no polling delay). Once the interpreter is exiting, it does
-/// not take the GIL back on a thread other than the exiting one ([`crate::shutdown`]).
+/// returns as soon as it is done (no polling delay).
 pub fn interruptible<T: Send>(
     py: pyo3::Python<'_>,
     work: impl FnOnce(&AtomicBool) -> Result<T, Error> + Send,
@@ -120,7 +118,7 @@ pub fn interruptible_with_progress<T: Send>(
     let counters = Progress::default();
     let progress = progress.map(|p| p.clone().unbind());
     let outcome = py.detach(|| {
-        let outcome = std::thread::scope(|scope| {
+        std::thread::scope(|scope| {
             let (done_tx, done_rx) = mpsc::channel();
             let (flag, counters_ref) = (token.flag(), &counters);
             let worker = scope.spawn(move || {
@@ -145,12 +143,6 @@ pub fn interruptible_with_progress<T: Send>(
                 let report = progress.is_some() && done != reported;
                 if report || last_signal_check.elapsed() >= SIGNAL_POLL || finished {
                     last_signal_check = Instant::now();
-                    let Some(gil_return) = shutdown::gil_return() else {
-                        // The interpreter is exiting: stop without touching Python.
-                        token.cancel();
-                        stop = Some(PyKeyboardInterrupt::new_err("interrupted"));
-                        continue;
-                    };
                     let total = counters.total.load(Ordering::Relaxed);
                     let checked = pyo3::Python::attach(|py| -> Result<(), PyErr> {
                         py.check_signals()?;
@@ -159,7 +151,6 @@ pub fn interruptible_with_progress<T: Send>(
                         }
                         Ok(())
                     });
-                    drop(gil_return);
                     reported = done;
                     if let Err(e) = checked {
                         token.cancel();
@@ -168,12 +159,8 @@ pub fn interruptible_with_progress<T: Send>(
                 }
             }
             (worker.join(), stop)
-        });
-        // `detach` takes the GIL back when this closure returns.
-        let gil_return = shutdown::gil_return().unwrap_or_else(|| shutdown::sleep_until_exit());
-        (outcome, gil_return)
+        })
     });
-    let (outcome, _gil_return) = outcome;
     match outcome {
         (_, Some(stop)) => Err(stop),
         (Ok(Ok(result)), None) => result.map_err(|e| KernelError(e).into()),

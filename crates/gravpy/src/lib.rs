@@ -6,7 +6,6 @@ mod convert;
 mod dynamics;
 mod embedding;
 mod errors;
-mod shutdown;
 
 use convert::{resolution_from_py, setup_from_py, to_py};
 use errors::{conversion_error, KernelError};
@@ -168,7 +167,6 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate_resolution, m)?)?;
     m.add_function(wrap_pyfunction!(configuration_names, m)?)?;
     m.add_function(wrap_pyfunction!(interrupt_all, m)?)?;
-    m.add_function(wrap_pyfunction!(shutdown::prepare_shutdown, m)?)?;
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_function(wrap_pyfunction!(detector_properties, m)?)?;
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;

@@ -8,11 +8,6 @@ extension at that moment stop within milliseconds with ``KeyboardInterrupt``, an
 ``KeyboardInterrupt`` in the main thread as the default handler does. A handler the program
 installed itself is left alone (it may call ``interrupt_all`` too).
 
-At exit, :func:`install_exit_hook`'s ``atexit`` hook stops the computations still running on
-other threads (a daemon thread's, or one whose ``join`` Ctrl-C cut short) before the
-interpreter finalises: a thread that asked Python for the GIL after that point would be ended
-in a way that could crash the process (see ``crates/gravpy/src/shutdown.rs``).
-
 The handler also notes when this process last received Ctrl-C (:func:`interrupted_since`), so
 that a worker process of an executor does not start the chunks that were queued for it before
 the interrupt (:mod:`gravpy._engine.executors`): without that, a worker's queue keeps it busy
@@ -21,7 +16,6 @@ for a chunk or two after Ctrl-C.
 
 from __future__ import annotations
 
-import atexit
 import signal
 import threading
 import time
@@ -30,11 +24,10 @@ from typing import Optional
 
 from .. import _gravpy
 
-__all__ = ["install_exit_hook", "install_sigint_handler", "interrupt_all", "interrupted_since"]
+__all__ = ["install_sigint_handler", "interrupt_all", "interrupted_since"]
 
 #: Wall-clock time (``time.time()``) of the last Ctrl-C this process received; 0 for none.
 _last_interrupt = 0.0
-_exit_hook_installed = False
 
 
 def interrupt_all() -> None:
@@ -63,11 +56,3 @@ def install_sigint_handler() -> bool:
         return False
     signal.signal(signal.SIGINT, _on_sigint)
     return True
-
-
-def install_exit_hook() -> None:
-    """Register :func:`gravpy._gravpy.prepare_shutdown` with ``atexit`` (once per process)."""
-    global _exit_hook_installed
-    if not _exit_hook_installed:
-        atexit.register(_gravpy.prepare_shutdown)
-        _exit_hook_installed = True
