@@ -105,10 +105,16 @@ def _status(raw: int) -> int:
 
 
 def serve(sock: socket.socket) -> None:
-    # The imports every child would repeat (gravpy.cli.app pulls in numpy and the whole
-    # package); scipy and matplotlib are what the fits and the figures import on first use.
-    import gravpy.cli.app  # noqa: F401
+    # The imports every child would repeat: gravpy.cli.app pulls in numpy and the engine, and
+    # each command's run its own command module (gravpy.cli.app._COMMAND_MODULES); scipy and
+    # matplotlib are what the fits and the figures import on first use.
+    import importlib
+
+    import gravpy.cli.app
     import scipy.optimize  # noqa: F401
+
+    for name in gravpy.cli.app._COMMAND_MODULES:
+        importlib.import_module(f"gravpy.cli.{name}")
 
     try:
         import matplotlib
