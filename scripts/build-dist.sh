@@ -55,6 +55,21 @@ CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/dist}" \
   "$maturin" build --profile dist --strip --target x86_64-unknown-linux-gnu \
   --compatibility manylinux2014 --compression-level 9 --out "$out"
 
+step "the extension unwinds through the system's libgcc_s, not a copy of its own"
+python3 - "$(ls "$out"/gravpy-*.whl)" <<'PY'
+import subprocess, sys, tempfile, zipfile
+with zipfile.ZipFile(sys.argv[1]) as wheel, tempfile.TemporaryDirectory() as tmp:
+    name = next(n for n in wheel.namelist() if n.endswith(".so"))
+    so = wheel.extract(name, tmp)
+    needed = subprocess.run(["readelf", "-d", so], capture_output=True, text=True, check=True).stdout
+    imported = subprocess.run(["nm", "-D", "--undefined-only", so], capture_output=True, text=True,
+                              check=True).stdout
+# With an unwinder of its own, the extension neither needs libgcc_s nor imports _Unwind_*.
+if "libgcc_s.so.1" not in needed or "_Unwind_RaiseException@GCC" not in imported:
+    sys.exit(f"{name}: links its own unwinder instead of libgcc_s.so.1 (see scripts/zigcc-manylinux2014.sh)")
+print(f"{name}: needs libgcc_s.so.1 and imports its _Unwind_* from it")
+PY
+
 step "sdist"
 "$maturin" sdist --out "$out"
 

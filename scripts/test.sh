@@ -69,8 +69,9 @@ target/wheel-venv/bin/python -m pip install --quiet --disable-pip-version-check 
 typecheck_log="target/typecheck.log"
 (python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy) > "$typecheck_log" 2>&1 &
 typecheck_pid=$!
-# Not left running if a stage fails or the run is interrupted meanwhile.
-trap 'kill "$typecheck_pid" 2>/dev/null || true' EXIT
+# Not left running if a stage fails or the run is interrupted meanwhile (the subshell and
+# the mypy it runs).
+trap 'pkill -P "$typecheck_pid" 2>/dev/null; kill "$typecheck_pid" 2>/dev/null || true' EXIT
 
 stage "generated docs up to date, and the tutorial runs (mypy --strict and stubtest beside it)"
 python3 scripts/gen_docs.py --check

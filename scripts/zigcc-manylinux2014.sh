@@ -13,7 +13,12 @@
 # GRAVPY_ZIG_PYTHON: the Python with the ziglang package (build-dist.sh sets it);
 # GRAVPY_LIBGCC_S: the libgcc_s.so.1 to link (default: the system C compiler's).
 set -eu
-libgcc_s="${GRAVPY_LIBGCC_S:-$(cc -print-file-name=libgcc_s.so.1)}"
+libgcc_s="${GRAVPY_LIBGCC_S:-$(cc -print-file-name=libgcc_s.so.1 2>/dev/null || true)}"
+if [ ! -f "$libgcc_s" ]; then
+  echo "zigcc-manylinux2014.sh: no libgcc_s.so.1 (from 'cc -print-file-name'); install a C" \
+    "compiler (gcc) or set GRAVPY_LIBGCC_S to the file" >&2
+  exit 2
+fi
 for arg in "$@"; do
   shift
   case "$arg" in

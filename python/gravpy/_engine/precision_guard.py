@@ -73,7 +73,7 @@ def _guard(names: list[str], harmonics: list[int], d0: FloatArray, gamma: Comple
            error: FloatArray, roundoff: FloatArray, content: FloatArray, force: bool) -> None:
     """The default-on precision guard (docs/design.md, "Error model"): refuse round-off noise
     unless forced, warn above the threshold. Entries without a bound (an infinite bar, warned
-    about by :func:`~gravpy._engine.error_bar.gamma_error_bar`) are left out."""
+    about by :func:`~gravpy._engine.error_bar.warn_unresolved`) are left out."""
     with np.errstate(divide="ignore", invalid="ignore"):
         relative = np.where(np.isinf(error), 0.0, np.where(error > 0, error / np.abs(gamma), 0.0))
     far = roundoff >= 0.5 * error

@@ -27,7 +27,7 @@ from .. import _gravpy
 from .caller_warnings import NumericalAccuracyWarning
 from .error_bar import gamma_error_bar
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
-from .executors import ExecutorLike, check_executor, chunked, map_chunks
+from .executors import check_executor, chunked, map_chunks
 from .precision_guard import check_precision
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
@@ -332,7 +332,7 @@ def _local_sweep(
     error_bar: bool,
 ) -> SweepResult:
     """:func:`sweep` in this process, with its error bar but without the warnings and
-    refusals it drives (:func:`_check_precision`, which the caller runs once over the whole
+    refusals it drives (:func:`~gravpy._engine.precision_guard.check_precision`, which the caller runs once over the whole
     sweep, also when chunks of it ran on an executor)."""
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
@@ -451,11 +451,11 @@ def _sweep_worker(task: _SweepTask) -> SweepResult:
     """Run one chunk (top level, so every executor can pickle it), without the warnings and
     refusals of the error bar: the caller runs them once over all chunks (a worker's
     warnings would not reach it from another process)."""
+    o = task.options
     return _local_sweep(
         Setup.from_dict(task.setup), list(task.d0), task.configs, task.harmonics,
-        Resolution.from_dict(task.resolution), task.threads, False,
-        task.options.get("mode", "bending1"), bool(task.options.get("error_estimate", False)),
-        bool(task.options.get("error_bar", True)),
+        Resolution.from_dict(task.resolution), task.threads, False, o["mode"],
+        o["error_estimate"], o["error_bar"],
     )
 
 
@@ -475,6 +475,7 @@ def _concatenate(parts: list[SweepResult]) -> SweepResult:
     return dataclasses.replace(first, **changes)
 
 
+@checked
 def chunked_sweep(
     setup: Optional[Setup] = None,
     d0: Union[float, Sequence[float], npt.NDArray[np.float64]] = 0.3,
@@ -482,11 +483,15 @@ def chunked_sweep(
     configs: Optional[Sequence[str]] = None,
     harmonics: Sequence[int] = (2, 4),
     resolution: Optional[Resolution] = None,
-    executor: ExecutorLike = None,
+    executor: Any = None,
     chunk_size: int = 4,
     threads: Optional[int] = None,
     progress: bool = False,
-    **options: Any,
+    mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = "bending1",
+    error_estimate: bool = False,
+    tolerance: float = 1e-4,
+    force: bool = False,
+    error_bar: bool = True,
 ) -> SweepResult:
     """:func:`gravpy.sweep` with the distances split into chunks run on ``executor``.
 
@@ -504,8 +509,9 @@ def chunked_sweep(
     threads : int, optional
         Threads per chunk (default: 1 on an executor, where the workers already use the
         cores; all cores locally).
-    **options
-        Further keywords of :func:`gravpy.sweep` (``mode``, ``error_estimate``, ...).
+    mode, error_estimate, tolerance, force, error_bar
+        As :func:`gravpy.sweep` (checked here, before any chunk is sent, and so is the cost
+        budget unless ``force``).
 
     Returns
     -------
@@ -515,12 +521,15 @@ def chunked_sweep(
     s = setup if setup is not None else paper_setup()
     r = resolution if resolution is not None else Resolution.default()
     distances = np.atleast_1d(np.asarray(d0, dtype=np.float64))
+    options: dict[str, Any] = dict(mode=mode, error_estimate=error_estimate, error_bar=error_bar)
     if executor is None:
         return sweep(
             s, distances, configs=configs, harmonics=harmonics, resolution=r,
-            threads=threads, progress=progress, **options,
+            threads=threads, progress=progress, tolerance=tolerance, force=force, **options,
         )
     check_executor(executor)
+    if not (force or forced()):
+        check_cost(s.rotor_count, r, sized_count(distances) or 1)
     if distances.ndim != 1 or distances.size == 0:
         raise InvalidValueError(
             f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}"
@@ -544,6 +553,5 @@ def chunked_sweep(
     )
     # The parts rebuilt setup and resolution from dicts: hand back the caller's objects.
     result = dataclasses.replace(_concatenate(parts), setup=s, resolution=r)
-    check_precision(result, bool(options.get("error_estimate", False)),
-                     float(options.get("tolerance", 1e-4)), bool(options.get("force", False)) or forced())
+    check_precision(result, error_estimate, tolerance, force or forced())
     return result

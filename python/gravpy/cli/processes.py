@@ -33,10 +33,10 @@ def stop_workers() -> None:
     multiprocessing's resource tracker exits by itself when this process ends."""
     # Looked up, not imported (this runs in a signal handler, and a command without workers
     # never imports multiprocessing, 15 ms of its start-up): not imported, no workers.
-    multiprocessing = sys.modules.get("multiprocessing")
-    if multiprocessing is None:
+    active_children = getattr(sys.modules.get("multiprocessing"), "active_children", None)
+    if active_children is None:  # not imported (or the signal came while it was imported)
         return
-    children = multiprocessing.active_children()
+    children = active_children()
     for child in children:
         child.terminate()
     for child in children:
