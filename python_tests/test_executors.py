@@ -174,3 +174,15 @@ def test_the_error_bar_warns_and_refuses_once_whatever_ran_the_chunks() -> None:
             assert _refusal_of(lambda: chunked_sweep(**far_options)) == local_refusal, pool
             forced_split, _ = _warnings_of(lambda: chunked_sweep(**far_options, force=True))
             assert forced_split == forced_warnings, pool
+
+
+def test_chunked_sweep_checks_its_options_and_the_budget_before_sending_chunks() -> None:
+    over_budget = gravpy.Resolution.default().replace(detector_length=gravpy.AxisRule(4000, 6),
+                                                      angles=512)
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        with pytest.raises(TypeError, match="eror_bar"):
+            chunked_sweep(d0=[0.3, 0.4], resolution=COARSE, executor=pool, eror_bar=False)  # type: ignore[call-arg]
+        with pytest.raises(gravpy.errors.ArgumentTypeError, match="error_estimate"):
+            chunked_sweep(d0=[0.3, 0.4], resolution=COARSE, executor=pool, error_estimate="no")  # type: ignore[arg-type]
+        with pytest.raises(gravpy.errors.TooLargeError, match="budget"):
+            chunked_sweep(d0=[0.3] * 50, resolution=over_budget, executor=pool)
