@@ -186,3 +186,21 @@ def test_chunked_sweep_checks_its_options_and_the_budget_before_sending_chunks()
             chunked_sweep(d0=[0.3, 0.4], resolution=COARSE, executor=pool, error_estimate="no")  # type: ignore[arg-type]
         with pytest.raises(gravpy.errors.TooLargeError, match="budget"):
             chunked_sweep(d0=[0.3] * 50, resolution=over_budget, executor=pool)
+
+
+def test_force_reaches_the_qmc_workers(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``--force`` (a ``forcing`` block) holds in the executor's workers too: they run outside
+    the caller's context (here threads, which see the lowered budget; processes alike)."""
+    from gravpy._engine import limits
+
+    monkeypatch.setattr(limits, "MAX_INTERACTIONS", 1.0)  # every sweep is over the budget
+    options: dict[str, Any] = dict(samples=4, d0=[0.3], configs=["CCW-CW"], harmonics=[2],
+                                   resolution=COARSE, chunk_size=2)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        with pytest.raises(gravpy.errors.TooLargeError):
+            model_uncertainty(**options, executor=pool)
+        with limits.forcing():
+            forced = model_uncertainty(**options, executor=pool)
+    with limits.forcing():
+        local = model_uncertainty(**options)
+    assert np.array_equal(forced.gamma_samples, local.gamma_samples)

@@ -44,6 +44,7 @@ import numpy as np
 from .._engine.arrays import ComplexArray, FloatArray, IntArray
 from .._engine.arguments import checked
 from .._engine.executors import ExecutorLike, chunked, map_chunks
+from .._engine.limits import forced
 from .._engine.resolution import AxisRule, Resolution
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
@@ -170,6 +171,9 @@ class _QmcTask:
     names: tuple[str, ...]
     deltas: FloatArray  # (samples in chunk, inputs), in the inputs' units
     threads: Optional[int]
+    #: ``--force`` of the caller: a worker (another process, or an executor's thread) does not
+    #: see the caller's :func:`~gravpy._engine.limits.forcing` block.
+    force: bool = False
 
 
 def _qmc_worker(task: _QmcTask) -> ComplexArray:
@@ -185,7 +189,7 @@ def _qmc_worker(task: _QmcTask) -> ComplexArray:
             s, list(task.d0), configs=task.configs, harmonics=task.harmonics,
             resolution=resolution, threads=task.threads,
             # The spread over the inputs' tolerances, not the numerics: no per-sample error bar.
-            error_bar=False,
+            error_bar=False, force=task.force,
         )
         out[k] = r.gamma
     return out
@@ -504,6 +508,7 @@ def model_uncertainty(
             names=tuple(i.name for i in inp),
             deltas=np.ascontiguousarray(chunk),
             threads=worker_threads,
+            force=forced(),
         )
 
     nominal = _qmc_worker(task(np.zeros((1, len(inp)))))[0]
