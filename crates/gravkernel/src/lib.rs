@@ -71,7 +71,7 @@
 //!
 //! | folder | files | what | uses |
 //! |---|---|---|---|
-//! | [`numerics`] | `quadrature`, `harmonics`, `resolution` | Gauss-Legendre rules, harmonic coefficients, the [`Resolution`] and the sampling rules of every stage | - |
+//! | [`numerics`] | `quadrature`, `harmonics`, `resolution`, `series`, `power_law` | Gauss-Legendre rules, harmonic coefficients, the [`Resolution`] and the sampling rules of every stage, the power-law fit over d0 | - |
 //! | [`geometry`] | `cloud`, `bar`, `cylinder`, `body`, `prism`, `rod` | the rotors, one file per kind of body, and the closed-form cuboid and rod fields | numerics |
 //! | [`detector`] | `beam`, `modes`, `spline`, `nodes` | the free-free beam, its mode shapes (analytic or sampled), the quadrature nodes on it | numerics |
 //! | `kernel` (its API in [`low_level`]) | `dispatch`, `packed`, `portable`, `x86` | the force kernel: Newton's law between point masses and nodes, projected on the mode | geometry, detector |
@@ -136,7 +136,8 @@ pub use error::{Error, Result};
 pub use geometry::{Bar, Body, BodyShape, Hole, PointCloud};
 pub use num_complex::Complex64;
 pub use numerics::{
-    AxisRule, BarModel, BarRule, BodyRule, DetectorModel, DetectorRule, Resolution, RotorSeries,
+    fit_power_law, AxisRule, BarModel, BarRule, BodyRule, DetectorModel, DetectorRule, FitMethod,
+    PowerLawFit, Resolution, RotorSeries,
 };
 pub use parallel::with_threads;
 #[cfg(feature = "serde")]

@@ -149,6 +149,24 @@ fn gravitational_wave_power(setup: &Bound<'_, PyAny>, bar: usize, omega: f64) ->
     Ok(rotor_gravitational_wave_power(&setup, bar, omega).map_err(KernelError)?)
 }
 
+/// The power-law fit y = gamma x^-a (`method` "nonlinear" or "loglog"): (gamma, a, R^2).
+#[pyfunction]
+fn fit_power_law(x: Vec<f64>, y: Vec<f64>, method: &str) -> PyResult<(f64, f64, f64)> {
+    let method = match method {
+        "nonlinear" => gravkernel::FitMethod::Nonlinear,
+        "loglog" => gravkernel::FitMethod::LogLog,
+        other => {
+            return Err(KernelError(gravkernel::Error::Invalid {
+                field: format!("method = {other:?}"),
+                reason: "use 'nonlinear' or 'loglog'".into(),
+            })
+            .into())
+        }
+    };
+    let fit = gravkernel::fit_power_law(&x, &y, method).map_err(KernelError)?;
+    Ok((fit.gamma, fit.exponent, fit.r2))
+}
+
 /// The extension module.
 #[pymodule]
 fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -170,6 +188,7 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_function(wrap_pyfunction!(detector_properties, m)?)?;
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_power_law, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::phase_transfer, m)?)?;
