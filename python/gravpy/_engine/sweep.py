@@ -27,7 +27,6 @@ from .. import _gravpy
 from .caller_warnings import NumericalAccuracyWarning
 from .error_bar import gamma_error_bar
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
-from .executors import check_executor, chunked, map_chunks
 from .precision_guard import check_precision
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
@@ -527,6 +526,8 @@ def chunked_sweep(
             s, distances, configs=configs, harmonics=harmonics, resolution=r,
             threads=threads, progress=progress, tolerance=tolerance, force=force, **options,
         )
+    from .executors import check_executor, chunked, map_chunks  # only with an executor
+
     check_executor(executor)
     if not (force or forced()):
         check_cost(s.rotor_count, r, sized_count(distances) or 1)

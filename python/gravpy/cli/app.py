@@ -24,7 +24,6 @@ from .._gravpy import __version__
 from .._optional import check
 from ..io.files import same_file_as
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS, json_safe, provenance, write_netcdf, write_results
-from ..io.setup_file import load_setup
 from .output import configure_streams, one_line
 from .processes import (
     INTERRUPTED,
@@ -119,7 +118,12 @@ def build_parser(command: Optional[str] = None) -> argparse.ArgumentParser:
 
 
 def _setup(args: argparse.Namespace) -> Setup:
-    return load_setup(args.setup) if args.setup else paper_setup()
+    if not args.setup:
+        return paper_setup()
+    # Imported here: the setup-file reader (its schema, its tables) is not needed otherwise.
+    from ..io.setup_file import load_setup
+
+    return load_setup(args.setup)
 
 
 def _resolution(args: argparse.Namespace) -> Resolution:

@@ -5,7 +5,6 @@ resolution) or NetCDF (its labelled result, :func:`write_netcdf`), chosen by the
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 import math
@@ -19,7 +18,6 @@ from .._engine.setups import Setup
 from .._gravpy import __version__
 from .files import PathLike, atomic_path, write_text
 from .._engine.arguments import checked
-from .._engine.labelled import split_complex
 from .._optional import require
 from ..errors import ArgumentTypeError, InvalidValueError
 
@@ -154,6 +152,8 @@ def write_results(path: str, out: dict[str, Any], meta: dict[str, Any], *, what:
     for k in ("setup", "resolution"):
         if k in meta:
             text.write(f"# {k}: {_compact(meta[k])}\n")
+    import csv  # only for CSV output
+
     w = csv.writer(text)
     w.writerow(columns)
     for r in rows:
@@ -195,6 +195,8 @@ def write_netcdf(path: PathLike, dataset: Any, *, command: Optional[str] = None,
             f"dataset = {type(dataset).__name__} is not allowed: it must be an xarray.Dataset "
             "(what a result's to_xarray() returns)"
         )
+    from .._engine.labelled import split_complex  # only for NetCDF output
+
     ds = split_complex(dataset)
     if command is not None:
         # A file name that is not UTF-8 reaches argv as surrogate escapes: keep them visible.
