@@ -19,9 +19,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
+import sysconfig
 import time
 from pathlib import Path
 from typing import Any, Callable
@@ -70,32 +70,46 @@ def table2_spec(setup: gravpy.Setup, res: gravpy.Resolution, d0: list[float]) ->
     }
 
 
-def wall(command: list[str], repeat: int) -> tuple[float, str]:
-    """Best wall time of a fresh process running ``command``, and its stdout."""
-    best, out = float("inf"), ""
-    for _ in range(repeat):
-        t = time.perf_counter()
-        done = subprocess.run(command, capture_output=True, text=True, check=True)
-        best = min(best, time.perf_counter() - t)
-        out = done.stdout
-    return best, out
+def _run(command: list[str]) -> tuple[float, str]:
+    """Wall time of one fresh process running ``command``, and its stdout."""
+    t = time.perf_counter()
+    done = subprocess.run(command, capture_output=True, text=True, check=True)
+    return time.perf_counter() - t, done.stdout
 
 
-def end_to_end(repeat: int) -> None:
+def _console_script() -> list[str]:
+    """The ``gravpy`` command of the interpreter that runs this script, as pip installs it in
+    that environment: the peer runs with the same interpreter. (Not the first ``gravpy`` on
+    PATH: that may be another environment's, or a launcher such as a pyenv shim, a shell
+    script that costs 0.05-0.1 s per start.)"""
+    script = Path(sysconfig.get_path("scripts")) / "gravpy"
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "gravpy"]
+
+
+def end_to_end(repeat: int, peer_repeat: int) -> None:
     """``gravpy table2 --model 1d`` against the numpy peer's 1D Table 2 job, both as fresh
-    processes, and the start-up of ``gravpy --help``."""
-    cli = shutil.which("gravpy") or ""
-    gravpy_cmd = [cli] if cli else [sys.executable, "-m", "gravpy"]
+    processes (best of ``repeat`` runs, the peer's of ``peer_repeat``), and the start-up of
+    ``gravpy --help``."""
+    gravpy_cmd = _console_script()
     setup, res = gravpy.paper_setup(), gravpy.Resolution.default().replace(model="1d")
     d0 = [float(x) for x in gravpy.TABLE2_DISTANCES]
     spec_path = HERE / "_table2_1d_spec.json"
     spec_path.write_text(json.dumps(table2_spec(setup, res, d0)), encoding="utf-8")
+    peer_cmd = [sys.executable, str(HERE / "numpy_peer.py"), str(spec_path)]
+    table2_cmd = [*gravpy_cmd, "table2", "--model", "1d", "--json"]
+    # Interleaved, best of each: this machine's load drifts over a run, and both sides should
+    # see the same drift. The peer runs for seconds, so it is repeated less.
+    t_np = t_gp = t_help = float("inf")
     try:
-        t_np, np_out = wall([sys.executable, str(HERE / "numpy_peer.py"), str(spec_path)], 1)
+        for i in range(repeat):
+            if i < peer_repeat:
+                t, np_out = _run(peer_cmd)
+                t_np = min(t_np, t)
+            t, gp_out = _run(table2_cmd)
+            t_gp = min(t_gp, t)
+            t_help = min(t_help, _run([*gravpy_cmd, "--help"])[0])
     finally:
         os.unlink(spec_path)
-    t_gp, gp_out = wall([*gravpy_cmd, "table2", "--model", "1d", "--json"], repeat)
-    t_help, _ = wall([*gravpy_cmd, "--help"], repeat)
     peer = {(r["config"], r["harmonic"]): r["exponent"] for r in json.loads(np_out)}
     ours = {(r["config"], r["harmonic"]): r["exponent"] for r in json.loads(gp_out)["rows"]}
     diff = max(abs(peer[k] - ours[k]) for k in ours)
@@ -106,6 +120,7 @@ def end_to_end(repeat: int) -> None:
     print(f"max difference of the exponents, gravpy vs numpy + curve_fit: {diff:.2e}")
     if diff > 1e-6:
         raise SystemExit("FAIL: the 1D Table 2 exponents of gravpy and the numpy peer disagree")
+    print(f"gravpy command: {' '.join(gravpy_cmd)}")
     print(f"{'process':<44} {'wall (s)':>9} {'vs numpy':>9}")
     print(f"{'numpy peer (numpy_peer.py, + curve_fit)':<44} {t_np:9.3f} {1.0:9.1f}x")
     print(f"{'gravpy table2 --model 1d':<44} {t_gp:9.3f} {t_np / t_gp:9.1f}x   (target >= 15x)")
@@ -120,7 +135,7 @@ def main() -> None:
     parser.add_argument("--no-error-bar", action="store_true", help="sweeps without the default error bar (to compare with versions before it)")
     args = parser.parse_args()
     if args.end_to_end_only:
-        end_to_end(repeat=3)
+        end_to_end(repeat=5, peer_repeat=2)
         return
 
     setup = gravpy.paper_setup()
@@ -164,7 +179,7 @@ def main() -> None:
         print(f"{name:<44} {t:9.3f} {n / t:15.3e} {t_np / t:9.1f}x")
     print(f"{'gravpy table2 at the converged default':<44} {t_def:9.3f}")
     print()
-    end_to_end(repeat=1 if args.quick else 3)
+    end_to_end(repeat=1 if args.quick else 5, peer_repeat=1 if args.quick else 2)
 
 
 if __name__ == "__main__":

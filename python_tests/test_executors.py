@@ -154,11 +154,17 @@ def test_the_error_bar_warns_and_refuses_once_whatever_ran_the_chunks() -> None:
     sweep, when chunks of it ran elsewhere: in worker processes, a chunk's warning would not
     reach the caller, and each chunk would name its own worst entry."""
     d0 = np.linspace(0.3, 0.6, 7)
-    far = [0.3, 2e4, 1e4]  # the far field's round-off noise: the worst at 1e4 m, in the last chunk
     local_warnings, local = _warnings_of(lambda: gravpy.sweep(d0=d0, resolution=COARSE))
     assert len(local_warnings) == 1  # the coarse resolution has not converged
+    # Two distances in the far field's round-off noise. Which of them is the worst is the
+    # noise's choice: order them so that it comes last, in the last chunk, where a guard that
+    # ran per chunk would already have refused the other one.
+    noise = [1e4, 2e4]
+    first = _refusal_of(lambda: gravpy.sweep(d0=[0.3, *noise], configs=["CW-CCW"], harmonics=[2]))
+    worst = next(d for d in noise if first.startswith(f"d0 = {d:g} m"))
+    far = [0.3, *(d for d in noise if d != worst), worst]
     local_refusal = _refusal_of(lambda: gravpy.sweep(d0=far, configs=["CW-CCW"], harmonics=[2]))
-    assert local_refusal.startswith("d0 = 10000 m")
+    assert local_refusal == first
     forced_warnings, _ = _warnings_of(
         lambda: gravpy.sweep(d0=far, configs=["CW-CCW"], harmonics=[2], force=True))
     spawn = multiprocessing.get_context("spawn")

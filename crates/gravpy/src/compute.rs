@@ -20,7 +20,8 @@ use pyo3::types::PyDict;
 /// `static_force` (configuration, distance): the n = 0 modal force of the turning bars, N;
 /// `sample_roundoff` (distance, bar): the round-off bound of one angular sample of each bar's
 /// modal force, N ([`Engine::sample_roundoff`]); `computed_angles` (bar): the angle samples
-/// computed per bar (the others repeat them by half-turn symmetry).
+/// computed per bar (the others repeat them by half-turn symmetry); `gamma_per_coefficient`:
+/// 2 / (G m*), the factor from a coefficient c_n to its Gamma (paper Eq. 2).
 ///
 /// `mode` names the detector mode (`bending1` by default; `bending2`, `bending3`,
 /// `translation`, `rotation`), or `mode_samples = (x, U)` gives a sampled shape. For any mode
@@ -79,6 +80,12 @@ pub fn sweep<'py>(
     out.set_item(
         "computed_angles",
         PyArray1::from_vec(py, engine.computed_angle_counts()),
+    )?;
+    // Gamma = 2 c_n / (G m*) (paper Eq. 2), with the modal mass of the projected mode.
+    let setup = engine.setup();
+    out.set_item(
+        "gamma_per_coefficient",
+        2.0 / (setup.gravitational_constant * mode.modal_mass(&setup.detector)),
     )?;
     Ok(out)
 }

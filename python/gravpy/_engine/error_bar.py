@@ -266,7 +266,9 @@ def gamma_error_bar(
         part alone.
     """
     gamma = np.asarray(raw["gamma"])
-    scale = _gamma_scale(gamma, np.asarray(raw["coefficient"]))
+    # The extension's exact factor: a scale recovered from the ratios |Gamma| / |c| would
+    # differ in its last bit between chunks of one sweep run on an executor.
+    scale = float(raw["gamma_per_coefficient"])
     per_rotor_round = _roundoff(raw, resolution.angles)
     per_rotor_alias = _aliasing(raw["bar_coefficients"], harmonics, resolution.angles)
     roundoff = np.zeros(gamma.shape)

@@ -9,6 +9,7 @@ mod closed_form;
 pub mod configuration;
 pub mod field;
 pub mod grid;
+mod mirror_fold;
 pub mod response;
 pub mod rotor_forces;
 pub mod roundoff;

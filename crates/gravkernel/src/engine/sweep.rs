@@ -5,6 +5,7 @@
 //! each bar is computed once per distance and never once per configuration.
 
 use super::configuration::Configuration;
+use super::mirror_fold;
 use super::response::Response;
 use crate::detector::modes::Mode;
 use crate::detector::nodes::DetectorNodes;
@@ -31,6 +32,9 @@ pub struct Engine {
     /// (rotor, angle) task sums them a piece at a time and checks for cancellation between.
     pub(super) packed: Vec<PackedNodes>,
     pub(super) clouds: Vec<PointCloud>,
+    /// Per rotor: the cloud the modal-force kernel sums, folded about the detector's mid-plane
+    /// where that is exact ([`super::mirror_fold`]; else the cloud itself).
+    pub(super) kernel_clouds: Vec<PointCloud>,
     /// Per rotor: maps onto itself under a half turn (checked once, here).
     pub(super) half_turn_symmetric: Vec<bool>,
     /// The time budget [`Engine::sweep`] and [`Engine::angular_samples`] check up front.
@@ -129,6 +133,7 @@ impl Engine {
             resolution,
             packed: Vec::new(),
             nodes: DetectorNodes::default(),
+            kernel_clouds: Vec::new(),
             clouds,
             half_turn_symmetric,
             budget,
@@ -148,6 +153,17 @@ impl Engine {
         let largest: usize = engine.clouds.iter().map(PointCloud::len).max().unwrap_or(1);
         let piece = (TASK_INTERACTIONS / largest.max(1)).div_ceil(LANES).max(1) * LANES;
         engine.packed = nodes.split(piece).iter().map(PackedNodes::new).collect();
+        let mirrored_nodes = mirror_fold::nodes_mirror_symmetric(&nodes);
+        engine.kernel_clouds = (0..engine.clouds.len())
+            .map(|k| {
+                let cloud = &engine.clouds[k];
+                let on_mid_plane = engine.setup.centre(k, 0.0)[2] == 0.0;
+                (mirrored_nodes && on_mid_plane)
+                    .then(|| mirror_fold::folded_about_mid_plane(cloud))
+                    .flatten()
+                    .unwrap_or_else(|| cloud.clone())
+            })
+            .collect();
         engine.nodes = nodes;
         Ok(engine)
     }
@@ -290,7 +306,7 @@ impl Engine {
                 let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
                 let centre = self.setup.centre(k, d0);
                 if self.uses_points(k) {
-                    self.clouds[k].place_into(angle, Vector3::from(centre), placed);
+                    self.kernel_clouds[k].place_into(angle, Vector3::from(centre), placed);
                     let mut total = 0.0;
                     for piece in &self.packed {
                         if cancel.load(Ordering::Relaxed) {
