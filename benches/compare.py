@@ -97,8 +97,8 @@ def end_to_end(repeat: int, peer_repeat: int) -> None:
     spec_path.write_text(json.dumps(table2_spec(setup, res, d0)), encoding="utf-8")
     peer_cmd = [sys.executable, str(HERE / "numpy_peer.py"), str(spec_path)]
     table2_cmd = [*gravpy_cmd, "table2", "--model", "1d", "--json"]
-    # Interleaved, best of each: this machine's load drifts over a run, and both sides should
-    # see the same drift. The peer runs for seconds, so it is repeated less.
+    # Interleaved, best of each over the same number of runs: this machine's load drifts over
+    # a run, and both sides should see the same drift.
     t_np = t_gp = t_help = float("inf")
     try:
         for i in range(repeat):
@@ -117,6 +117,9 @@ def end_to_end(repeat: int, peer_repeat: int) -> None:
     print(f"1D Table 2, end to end: {len(d0)} distances x {len(setup.bars)} bars x {res.angles} "
           f"angles x {res.bar_points} bar points x {res.detector_nodes} line nodes = {work:.3e} "
           "interactions (half of them with the half-turn symmetry, both sides), 16 power-law fits")
+    print("gravpy also sums each mirror pair of bar points about the detector's mid-plane once "
+          "(docs/design.md, \"Mirror symmetry\"): 2 of the 3 points in height, the same result for "
+          "a third less kernel work; the peer sums all of them")
     print(f"max difference of the exponents, gravpy vs numpy + curve_fit: {diff:.2e}")
     if diff > 1e-6:
         raise SystemExit("FAIL: the 1D Table 2 exponents of gravpy and the numpy peer disagree")
@@ -135,7 +138,7 @@ def main() -> None:
     parser.add_argument("--no-error-bar", action="store_true", help="sweeps without the default error bar (to compare with versions before it)")
     args = parser.parse_args()
     if args.end_to_end_only:
-        end_to_end(repeat=5, peer_repeat=2)
+        end_to_end(repeat=5, peer_repeat=5)
         return
 
     setup = gravpy.paper_setup()
@@ -169,17 +172,20 @@ def main() -> None:
           f"(half-turn symmetry: {diff_sym:.2e})")
     if max(diff, diff_sym) > 1e-9:
         raise SystemExit("FAIL: gravpy and the numpy peer disagree by more than 1e-9")
+    print("interactions are counted unfolded: gravpy sums each mirror pair of bar points about the "
+          "detector's mid-plane once (the paper's rule: 1 of 2 points in height), so its "
+          "interactions/s include that saving")
     print(f"{'implementation':<44} {'wall (s)':>9} {'interactions/s':>15} {'vs numpy':>9}")
     rows = [
         ("numpy (vectorised, 1 process)", t_np, interactions),
-        ("gravpy, same work (no half-turn symmetry)", t_gp, interactions),
+        ("gravpy, no half-turn symmetry", t_gp, interactions),
         ("gravpy, half-turn symmetry", t_sym, interactions / 2),
     ]
     for name, t, n in rows:
         print(f"{name:<44} {t:9.3f} {n / t:15.3e} {t_np / t:9.1f}x")
     print(f"{'gravpy table2 at the converged default':<44} {t_def:9.3f}")
     print()
-    end_to_end(repeat=1 if args.quick else 5, peer_repeat=1 if args.quick else 2)
+    end_to_end(repeat=1 if args.quick else 5, peer_repeat=1 if args.quick else 5)
 
 
 if __name__ == "__main__":

@@ -8,7 +8,9 @@
 //!    8 configurations for n = 2 and 4, at paper and converged resolution.
 //! 3. `table2`: the whole Table 2 job: 31 distances 0.30..0.60 m at converged resolution, and
 //!    the paper's 3D workload, 37 distances 0.29..0.60 m (App. B) without the half-turn shortcut,
-//!    i.e. exactly 37 x 2 x 64 x 396 x 576 interactions.
+//!    i.e. exactly 37 x 2 x 64 x 396 x 576 interactions, counted unfolded: the sweep sums each
+//!    mirror pair of bar points about the detector's mid-plane once (docs/design.md, "Mirror
+//!    symmetry"; 1 of the paper rule's 2 points in height), so its throughput includes that.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};

@@ -27,6 +27,8 @@ def main() -> None:
         ("angles x16", base.replace(angles=1024)),
     ]
     d0 = [0.3, 0.45]
+    # Counted unfolded: the sweep sums each mirror pair of bar points about the detector's
+    # mid-plane once (docs/design.md, "Mirror symmetry"), so ns/interaction includes that.
     print(f"{'size':<42} {'interactions':>13} {'wall (s)':>9} {'ns/interaction':>15}")
     for name, res in variants:
         n = len(d0) * 2 * res.angles * res.bar_points * res.detector_nodes

@@ -81,11 +81,17 @@ pub fn sweep<'py>(
         "computed_angles",
         PyArray1::from_vec(py, engine.computed_angle_counts()),
     )?;
-    // Gamma = 2 c_n / (G m*) (paper Eq. 2), with the modal mass of the projected mode.
+    // Gamma = 2 c_n / (G m*) (paper Eq. 2), with the modal mass the responses use: the beam's
+    // for the first bending mode, the projected mode's own for any other.
     let setup = engine.setup();
+    let modal_mass = if mode.is_first_bending() {
+        setup.detector.modal_mass()
+    } else {
+        mode.modal_mass(&setup.detector)
+    };
     out.set_item(
         "gamma_per_coefficient",
-        2.0 / (setup.gravitational_constant * mode.modal_mass(&setup.detector)),
+        2.0 / (setup.gravitational_constant * modal_mass),
     )?;
     Ok(out)
 }

@@ -266,8 +266,9 @@ def gamma_error_bar(
         part alone.
     """
     gamma = np.asarray(raw["gamma"])
-    # The extension's exact factor: a scale recovered from the ratios |Gamma| / |c| would
-    # differ in its last bit between chunks of one sweep run on an executor.
+    # The extension's factor 2 / (G m*), one number for the setup and mode: a scale recovered
+    # from the ratios |Gamma| / |c| would differ in its last bit between chunks of one sweep
+    # run on an executor.
     scale = float(raw["gamma_per_coefficient"])
     per_rotor_round = _roundoff(raw, resolution.angles)
     per_rotor_alias = _aliasing(raw["bar_coefficients"], harmonics, resolution.angles)

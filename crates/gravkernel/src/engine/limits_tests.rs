@@ -283,7 +283,7 @@ fn pieced_tasks_are_bitwise_reproducible_across_thread_counts_and_agree_with_one
     let one = with_threads(Some(1), || engine.angular_samples(0.3).unwrap()).unwrap();
     let three = with_threads(Some(3), || engine.angular_samples(0.3).unwrap()).unwrap();
     assert_eq!(one, three);
-    // One kernel call over all the nodes sums in another order only.
+    // One kernel call over all the nodes sums in another order, and over the unfolded cloud.
     let whole = crate::kernel::PackedNodes::new(&engine.nodes);
     let mut placed = crate::geometry::PointCloud::default();
     let centre = nalgebra::Vector3::from(engine.setup.centre(0, 0.3));

@@ -15,17 +15,36 @@
 
 use crate::detector::DetectorNodes;
 use crate::geometry::PointCloud;
-use std::collections::HashMap;
+use std::cmp::Ordering;
 
 /// Relative difference below which the projections of two mirrored nodes count as equal: their
-/// weights come from the same symmetric rule and may differ in the last bit.
+/// weights come from the same symmetric rule and may differ in the last bits.
 const SAME_PROJECTION: f64 = 1e-14;
 
-/// A place off the mid-plane, (x, y, |z|) as bits, for finding mirror partners.
-type MirrorKey = (u64, u64, u64);
+/// A place off the mid-plane as bits, (x, y, |z|): mirror partners share it.
+fn place(x: f64, y: f64, z: f64) -> [u64; 3] {
+    [x.to_bits(), y.to_bits(), z.abs().to_bits()]
+}
 
-/// The nodes above and below the mid-plane at one [`MirrorKey`].
-type MirrorPair = (Option<usize>, Option<usize>);
+/// The indices above (z > 0) and below (z < 0) the plane, each sorted by [`place`], when they
+/// pair off one to one at the same places; `None` otherwise. Sorting, not hashing: no
+/// allocation per point, and n log n for the largest clouds the limits allow.
+fn mirror_pairs(x: &[f64], y: &[f64], z: &[f64]) -> Option<(Vec<usize>, Vec<usize>)> {
+    let key = |i: &usize| place(x[*i], y[*i], z[*i]);
+    let by_place = |a: &usize, b: &usize| -> Ordering { key(a).cmp(&key(b)) };
+    let mut above: Vec<usize> = (0..z.len()).filter(|&i| z[i] > 0.0).collect();
+    let mut below: Vec<usize> = (0..z.len()).filter(|&i| z[i] < 0.0).collect();
+    if above.len() != below.len() {
+        return None;
+    }
+    above.sort_unstable_by(by_place);
+    below.sort_unstable_by(by_place);
+    above
+        .iter()
+        .zip(&below)
+        .all(|(a, b)| key(a) == key(b))
+        .then_some((above, below))
+}
 
 /// True when the nodes map onto themselves under z -> -z with the same projection, and no
 /// node has a z component of projection.
@@ -34,64 +53,37 @@ pub(super) fn nodes_mirror_symmetric(nodes: &DetectorNodes) -> bool {
         return false;
     }
     let close = |a: f64, b: f64| (a - b).abs() <= SAME_PROJECTION * a.abs().max(b.abs());
-    let mut partner: HashMap<MirrorKey, MirrorPair> = HashMap::new();
-    for i in 0..nodes.len() {
-        let z = nodes.z[i];
-        if z == 0.0 {
-            continue;
-        }
-        let key = (
-            nodes.x[i].to_bits(),
-            nodes.y[i].to_bits(),
-            z.abs().to_bits(),
-        );
-        let slot = partner.entry(key).or_default();
-        let side = if z > 0.0 { &mut slot.0 } else { &mut slot.1 };
-        if side.replace(i).is_some() {
-            return false; // two nodes at one place: leave such a set alone
-        }
+    match mirror_pairs(&nodes.x, &nodes.y, &nodes.z) {
+        Some((above, below)) => above
+            .iter()
+            .zip(&below)
+            .all(|(&a, &b)| close(nodes.px[a], nodes.px[b]) && close(nodes.py[a], nodes.py[b])),
+        None => false,
     }
-    partner.values().all(|pair| match *pair {
-        (Some(a), Some(b)) => close(nodes.px[a], nodes.px[b]) && close(nodes.py[a], nodes.py[b]),
-        _ => false,
-    })
 }
 
 /// The cloud folded about its own z = 0: each point above the plane carries its mirror
-/// partner's mass too, the partner is dropped, and points on the plane stay. `None` when some
-/// point above or below has no partner at the mirrored place.
+/// partner's mass too, the partner is dropped, and points on the plane stay (in the cloud's
+/// order). `None` when some point above or below has no partner at the mirrored place, or
+/// when no point is off the plane (nothing to fold).
 pub(super) fn folded_about_mid_plane(cloud: &PointCloud) -> Option<PointCloud> {
-    let mut below: HashMap<MirrorKey, Vec<f64>> = HashMap::new();
-    for i in 0..cloud.len() {
-        if cloud.z[i] < 0.0 {
-            let key = (
-                cloud.x[i].to_bits(),
-                cloud.y[i].to_bits(),
-                (-cloud.z[i]).to_bits(),
-            );
-            below.entry(key).or_default().push(cloud.m[i]);
-        }
+    let (above, below) = mirror_pairs(&cloud.x, &cloud.y, &cloud.z)?;
+    if above.is_empty() {
+        return None;
     }
+    let mut mass = cloud.m.clone();
+    for (&a, &b) in above.iter().zip(&below) {
+        mass[a] += cloud.m[b];
+    }
+    let kept = |i: &usize| cloud.z[*i] >= 0.0;
     let mut out = PointCloud::default();
-    for i in 0..cloud.len() {
-        let (x, y, z, m) = (cloud.x[i], cloud.y[i], cloud.z[i], cloud.m[i]);
-        if z > 0.0 {
-            let mirrored = below
-                .get_mut(&(x.to_bits(), y.to_bits(), z.to_bits()))?
-                .pop()?;
-            out.x.push(x);
-            out.y.push(y);
-            out.z.push(z);
-            out.m.push(m + mirrored);
-        } else if z == 0.0 {
-            out.x.push(x);
-            out.y.push(y);
-            out.z.push(z);
-            out.m.push(m);
-        }
+    for i in (0..cloud.len()).filter(kept) {
+        out.x.push(cloud.x[i]);
+        out.y.push(cloud.y[i]);
+        out.z.push(cloud.z[i]);
+        out.m.push(mass[i]);
     }
-    // Every point below the plane found its partner above.
-    below.values().all(Vec::is_empty).then_some(out)
+    Some(out)
 }
 
 #[cfg(test)]
@@ -174,14 +166,14 @@ mod engine_tests {
             let engine = Engine::new(Setup::paper(), res).unwrap();
             for k in 0..2 {
                 assert_eq!(
-                    3 * engine.kernel_clouds[k].len(),
+                    3 * engine.kernel_cloud(k).len(),
                     2 * engine.clouds[k].len(),
                     "{model:?}"
                 );
             }
             let folded = engine.sweep(&[0.3, 0.45]).unwrap();
             let mut plain = engine.clone();
-            plain.kernel_clouds = plain.clouds.clone();
+            plain.folded = vec![None; 2];
             let reference = plain.sweep(&[0.3, 0.45]).unwrap();
             for (a, b) in folded
                 .flat_coefficients()
@@ -197,10 +189,7 @@ mod engine_tests {
         let mut lifted = Setup::paper();
         lifted.bars[0].z = 0.01;
         let engine = Engine::new(lifted, Resolution::converged()).unwrap();
-        assert_eq!(engine.kernel_clouds[0].len(), engine.clouds[0].len());
-        assert_eq!(
-            3 * engine.kernel_clouds[1].len(),
-            2 * engine.clouds[1].len()
-        );
+        assert!(engine.folded[0].is_none());
+        assert_eq!(3 * engine.kernel_cloud(1).len(), 2 * engine.clouds[1].len());
     }
 }

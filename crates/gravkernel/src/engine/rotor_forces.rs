@@ -47,7 +47,8 @@ impl Engine {
                 let own = phi + self.setup.phase_offset(k);
                 let centre = self.setup.centre(k, d0);
                 if self.uses_points(k) {
-                    self.kernel_clouds[k].place_into(own, Vector3::from(centre), &mut placed);
+                    self.kernel_cloud(k)
+                        .place_into(own, Vector3::from(centre), &mut placed);
                     // Summed piece by piece, as the angular samples are, so that the FFT of
                     // these forces over a turn reproduces `bar_coefficients` to rounding.
                     let total: f64 = self

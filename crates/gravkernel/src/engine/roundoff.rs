@@ -57,7 +57,10 @@ impl Engine {
                     let j = p * computed[k] / PROBES;
                     let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
                     let centre = self.setup.centre(k, distances[i]);
-                    self.clouds[k].place_into(angle, Vector3::from(centre), placed);
+                    // The cloud the sample sums (folded where that is exact): the bound is
+                    // of that summation, lane by lane.
+                    let cloud = self.kernel_cloud(k);
+                    cloud.place_into(angle, Vector3::from(centre), placed);
                     subsample(placed, sample);
                     let placed = &*sample;
                     let (mut squares, mut peak) = (0.0f64, 0.0f64);
@@ -70,7 +73,7 @@ impl Engine {
                         // Pieces are added in order: |running total| <= the sum of their peaks.
                         peak += t.peak_partial;
                     }
-                    let depth = (self.clouds[k].len() as f64 / 3.0).sqrt() / 2.0;
+                    let depth = (cloud.len() as f64 / 3.0).sqrt() / 2.0;
                     let lanes = squares.sqrt() * (TERM_ROUNDINGS + depth);
                     g * f64::EPSILON * (lanes + blocks.sqrt() / 2.0 * peak)
                 },

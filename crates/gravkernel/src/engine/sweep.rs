@@ -32,9 +32,10 @@ pub struct Engine {
     /// (rotor, angle) task sums them a piece at a time and checks for cancellation between.
     pub(super) packed: Vec<PackedNodes>,
     pub(super) clouds: Vec<PointCloud>,
-    /// Per rotor: the cloud the modal-force kernel sums, folded about the detector's mid-plane
-    /// where that is exact ([`super::mirror_fold`]; else the cloud itself).
-    pub(super) kernel_clouds: Vec<PointCloud>,
+    /// Per rotor: its cloud folded about the detector's mid-plane where that is exact
+    /// ([`super::mirror_fold`]), which the modal-force kernel then sums; `None` where the
+    /// cloud itself is summed (see [`Engine::kernel_cloud`]).
+    pub(super) folded: Vec<Option<PointCloud>>,
     /// Per rotor: maps onto itself under a half turn (checked once, here).
     pub(super) half_turn_symmetric: Vec<bool>,
     /// The time budget [`Engine::sweep`] and [`Engine::angular_samples`] check up front.
@@ -133,7 +134,7 @@ impl Engine {
             resolution,
             packed: Vec::new(),
             nodes: DetectorNodes::default(),
-            kernel_clouds: Vec::new(),
+            folded: Vec::new(),
             clouds,
             half_turn_symmetric,
             budget,
@@ -154,18 +155,22 @@ impl Engine {
         let piece = (TASK_INTERACTIONS / largest.max(1)).div_ceil(LANES).max(1) * LANES;
         engine.packed = nodes.split(piece).iter().map(PackedNodes::new).collect();
         let mirrored_nodes = mirror_fold::nodes_mirror_symmetric(&nodes);
-        engine.kernel_clouds = (0..engine.clouds.len())
+        engine.folded = (0..engine.clouds.len())
             .map(|k| {
-                let cloud = &engine.clouds[k];
                 let on_mid_plane = engine.setup.centre(k, 0.0)[2] == 0.0;
                 (mirrored_nodes && on_mid_plane)
-                    .then(|| mirror_fold::folded_about_mid_plane(cloud))
+                    .then(|| mirror_fold::folded_about_mid_plane(&engine.clouds[k]))
                     .flatten()
-                    .unwrap_or_else(|| cloud.clone())
             })
             .collect();
         engine.nodes = nodes;
         Ok(engine)
+    }
+
+    /// The cloud of rotor `k` the modal-force kernel sums: folded about the mid-plane where
+    /// that is exact, else the rotor's own.
+    pub(super) fn kernel_cloud(&self, k: usize) -> &PointCloud {
+        self.folded[k].as_ref().unwrap_or(&self.clouds[k])
     }
 
     /// The same engine with time budget `budget` ([`Budget::unlimited`] lifts it).
@@ -306,7 +311,8 @@ impl Engine {
                 let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
                 let centre = self.setup.centre(k, d0);
                 if self.uses_points(k) {
-                    self.kernel_clouds[k].place_into(angle, Vector3::from(centre), placed);
+                    self.kernel_cloud(k)
+                        .place_into(angle, Vector3::from(centre), placed);
                     let mut total = 0.0;
                     for piece in &self.packed {
                         if cancel.load(Ordering::Relaxed) {
