@@ -17,6 +17,7 @@ __all__ = [
     "detector_properties",
     "energy_flow",
     "field",
+    "fit_power_law",
     "gravitational_wave_power",
     "interrupt_all",
     "limits",
@@ -32,6 +33,7 @@ __all__ = [
     "setup_to_toml",
     "simulate_jitter",
     "sweep",
+    "unresolved",
     "validate_resolution",
     "validate_setup",
 ]
@@ -67,7 +69,15 @@ def sweep(
     mode: Optional[str] = None,
     mode_samples: Optional[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = None,
     force: bool = False,
-) -> dict[str, npt.NDArray[Any]]: ...
+    error_bar: Optional[str] = None,
+) -> dict[str, Any]: ...
+def unresolved(
+    setup: dict[str, Any],
+    d0: list[float],
+    resolution: dict[str, Any],
+    configs: list[str],
+    harmonics: list[int],
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64], float]: ...
 def angular_samples(
     setup: dict[str, Any],
     d0: float,

@@ -21,14 +21,17 @@ use pyo3::types::PyDict;
 /// `sample_roundoff` (distance, bar): the round-off bound of one angular sample of each bar's
 /// modal force, N ([`Engine::sample_roundoff`]); `computed_angles` (bar): the angle samples
 /// computed per bar (the others repeat them by half-turn symmetry); `gamma_per_coefficient`:
-/// 2 / (G m*), the factor from a coefficient c_n to its Gamma (paper Eq. 2).
+/// 2 / (G m*), the factor from a coefficient c_n to its Gamma (paper Eq. 2). With `error_bar`
+/// `"full"` (or `"roundoff"`: without the embedded-rule quadrature indicator), also the
+/// numerical error bar ([`gravkernel::ErrorBar`]), each (configuration, harmonic, distance):
+/// `gamma_error`, `gamma_roundoff`, `unresolved` (bool), `clearance` (m), and `spacing` (m).
 ///
 /// `mode` names the detector mode (`bending1` by default; `bending2`, `bending3`,
 /// `translation`, `rotation`), or `mode_samples = (x, U)` gives a sampled shape. For any mode
 /// but `bending1`, `gamma` uses that mode's modal mass and the resonance keys (`velocity`,
 /// `displacement_amplitude`, `power`) are left out: they need that mode's own Q and frequency.
 #[pyfunction]
-#[pyo3(signature = (setup, d0, resolution, configs, harmonics, threads=None, progress=None, mode=None, mode_samples=None, force=false))]
+#[pyo3(signature = (setup, d0, resolution, configs, harmonics, threads=None, progress=None, mode=None, mode_samples=None, force=false, error_bar=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -42,7 +45,20 @@ pub fn sweep<'py>(
     mode: Option<&str>,
     mode_samples: Option<(PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>)>,
     force: bool,
+    error_bar: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let quadrature = match error_bar {
+        None => None,
+        Some("full") => Some(true),
+        Some("roundoff") => Some(false),
+        Some(other) => {
+            return Err(KernelError(gravkernel::Error::Invalid {
+                field: format!("error_bar = {other:?}"),
+                reason: "use 'full', 'roundoff' or None".into(),
+            })
+            .into())
+        }
+    };
     let setup = setup_from_py(setup)?;
     let mode = mode_from_py(&setup, mode, mode_samples)?;
     let resolution = resolution_from_py(resolution)?;
@@ -71,7 +87,42 @@ pub fn sweep<'py>(
     let roundoff = interruptible(py, |cancel| {
         with_threads(threads, || engine.sample_roundoff(&grid.distances, cancel)).and_then(|r| r)
     })?;
+    let bar = match quadrature {
+        Some(quadrature) => Some(interruptible(py, |cancel| {
+            with_threads(threads, || {
+                engine.error_bar(
+                    &grid, &sweep, &responses, &roundoff, &mode, quadrature, cancel,
+                )
+            })
+            .and_then(|r| r)
+        })?),
+        None => None,
+    };
     let out = grid_dict(py, &engine, &sweep, &responses)?;
+    if let Some(bar) = bar {
+        let shape = responses.shape;
+        out.set_item(
+            "gamma_error",
+            PyArray1::from_vec(py, bar.error).reshape(shape)?,
+        )?;
+        out.set_item(
+            "gamma_roundoff",
+            PyArray1::from_vec(py, bar.roundoff).reshape(shape)?,
+        )?;
+        out.set_item(
+            "harmonic_content",
+            PyArray1::from_vec(py, bar.content).reshape(shape)?,
+        )?;
+        out.set_item(
+            "unresolved",
+            PyArray1::from_vec(py, bar.unresolved).reshape(shape)?,
+        )?;
+        out.set_item(
+            "clearance",
+            PyArray1::from_vec(py, bar.clearance).reshape(shape)?,
+        )?;
+        out.set_item("spacing", bar.spacing)?;
+    }
     let rotors = engine.setup().rotor_count();
     out.set_item(
         "sample_roundoff",
@@ -81,17 +132,9 @@ pub fn sweep<'py>(
         "computed_angles",
         PyArray1::from_vec(py, engine.computed_angle_counts()),
     )?;
-    // Gamma = 2 c_n / (G m*) (paper Eq. 2), with the modal mass the responses use: the beam's
-    // for the first bending mode, the projected mode's own for any other.
-    let setup = engine.setup();
-    let modal_mass = if mode.is_first_bending() {
-        setup.detector.modal_mass()
-    } else {
-        mode.modal_mass(&setup.detector)
-    };
     out.set_item(
         "gamma_per_coefficient",
-        2.0 / (setup.gravitational_constant * modal_mass),
+        gravkernel::engine::error_bar::gamma_per_coefficient(&engine, &mode),
     )?;
     Ok(out)
 }
@@ -214,4 +257,44 @@ fn mode_from_py(
 
 fn conversion_error_shape(e: &numpy::FromVecError) -> PyErr {
     pyo3::exceptions::PyRuntimeError::new_err(format!("internal shape error: {e}"))
+}
+
+/// What [`unresolved`] returns: the mask, the clearances and the spacing.
+type Unresolved<'py> = (Bound<'py, PyArray3<bool>>, Bound<'py, PyArray3<f64>>, f64);
+
+/// Where a turning point body passes the detector nearer than half its node spacing, so that
+/// Gamma has no error bound ([`gravkernel::engine::error_bar::unresolved`]): a bool array
+/// (configuration, harmonic, distance), the clearance of the closest turning point body there
+/// (m, `inf` where none turns), and the detector's node spacing (m).
+#[pyfunction]
+pub fn unresolved<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyAny>,
+    d0: Vec<f64>,
+    resolution: &Bound<'py, PyAny>,
+    configs: Vec<String>,
+    harmonics: Vec<usize>,
+) -> PyResult<Unresolved<'py>> {
+    let setup = setup_from_py(setup)?;
+    let resolution = resolution_from_py(resolution)?;
+    // Not SweepGrid::new: that refuses a distance at which a body would hit the detector,
+    // and the mask is asked about such distances too (a clearance below zero).
+    let configurations = configs
+        .iter()
+        .map(|name| gravkernel::Configuration::parse(name, &setup))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(KernelError)?;
+    let grid = SweepGrid {
+        configurations,
+        harmonics: harmonics.clone(),
+        distances: d0.clone(),
+    };
+    let (mask, clearance, spacing) =
+        gravkernel::engine::error_bar::unresolved(&setup, &resolution, &grid);
+    let shape = [configs.len(), harmonics.len(), d0.len()];
+    Ok((
+        PyArray1::from_vec(py, mask).reshape(shape)?,
+        PyArray1::from_vec(py, clearance).reshape(shape)?,
+        spacing,
+    ))
 }

@@ -190,6 +190,7 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
     m.add_function(wrap_pyfunction!(fit_power_law, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(compute::unresolved, m)?)?;
     m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::phase_transfer, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::simulate_jitter, m)?)?;

@@ -25,7 +25,6 @@ from .limits import (
 )
 from .. import _gravpy
 from .caller_warnings import NumericalAccuracyWarning
-from .error_bar import gamma_error_bar
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 from .precision_guard import check_precision
 from .resolution import RESOLUTION_AXES, Resolution
@@ -380,6 +379,9 @@ def _local_sweep(
             np.ascontiguousarray(x, dtype=np.float64),
             np.ascontiguousarray(u, dtype=np.float64),
         )
+    # The error bar is the extension's (gravkernel::ErrorBar, docs/design.md "Error model");
+    # the opt-in full estimate refines every axis itself, so it needs no embedded rules.
+    bar_parts = "roundoff" if error_estimate else "full" if error_bar else None
     try:
         raw = _gravpy.sweep(
             setup.to_dict(),
@@ -391,17 +393,14 @@ def _local_sweep(
             callback,
             mode_name,
             samples,
+            False,
+            bar_parts,
         )
     finally:
         if bar is not None:
             bar.close()
-    gamma_error: Optional[FloatArray] = None
-    gamma_roundoff: Optional[FloatArray] = None
-    if error_bar or error_estimate:
-        gamma_error, gamma_roundoff = gamma_error_bar(
-            setup.to_dict(), distances, resolution, names, harmonic_list, raw, threads,
-            mode_name, samples, quadrature=not error_estimate,
-        )
+    gamma_error: Optional[FloatArray] = raw.get("gamma_error")
+    gamma_roundoff: Optional[FloatArray] = raw.get("gamma_roundoff")
     if error_estimate:
         assert gamma_error is not None
         for axis in RESOLUTION_AXES:

@@ -7,6 +7,7 @@
 pub mod body_field;
 mod closed_form;
 pub mod configuration;
+pub mod error_bar;
 pub mod field;
 pub mod grid;
 mod mirror_fold;
@@ -19,6 +20,7 @@ pub use body_field::{body_field, body_field_limited, FieldLimits, FieldSource};
 pub use configuration::{
     all_configurations, all_names, check_rotor_count, configurations, Configuration, Direction,
 };
+pub use error_bar::ErrorBar;
 pub use field::check_field_points;
 pub use grid::{ResponseGrid, SweepGrid};
 pub use response::{

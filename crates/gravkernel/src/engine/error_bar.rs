@@ -1,0 +1,505 @@
+//! The numerical error bar of a sweep's Gamma (docs/design.md, "Error model").
+//!
+//! Three parts, each a bound on the error of the coefficient c_n of one configuration, added
+//! in absolute value (their sources are independent, and so are the rotors' contributions):
+//!
+//! - round-off: the kernel's bound on one angular sample ([`Engine::sample_roundoff`]),
+//!   carried through the angle DFT, plus the DFT's own rounding; it grows without bound in
+//!   the far field, where the n = 2 force falls as d0^-6 while the summed terms fall as d0^-2;
+//! - angular aliasing: harmonic n of N samples also holds harmonics N - n and N + n,
+//!   estimated by extrapolating the last resolved harmonics geometrically;
+//! - bar, body and detector quadrature: two embedded lower-order rules (one step coarser on
+//!   every spatial axis, then one more) estimate the full rule's error by Richardson's
+//!   argument. Where a turning point body passes the detector nearer than half the detector's
+//!   node spacing, no rule resolves it and there is no bound: the bar is infinite.
+
+use super::configuration::Direction;
+use super::grid::{ResponseGrid, SweepGrid};
+use super::sweep::{Engine, Sweep};
+use crate::detector::modes::Mode;
+use crate::error::Result;
+use crate::geometry::BodyShape;
+use crate::limits::Budget;
+use crate::numerics::quadrature::AxisRule;
+use crate::numerics::resolution::{DetectorModel, Resolution};
+use crate::setup::Setup;
+use std::ops::ControlFlow;
+use std::sync::atomic::AtomicBool;
+
+/// Coverage factor of the statistical round-off bound: the sample errors are sums of many
+/// independent roundings, so their DFT is close to Gaussian and 3 sigma covers 99.7 %.
+pub const ROUNDOFF_COVERAGE: f64 = 3.0;
+
+/// Safety factor of the Richardson estimate of the quadrature error: the embedded rules halve
+/// cells on some axes and drop an order on others, so their convergence rate is estimated.
+pub const QUADRATURE_SAFETY: f64 = 3.0;
+
+/// Relative change between the full and the first embedded rule above which the rules are
+/// taken as far from their asymptotic convergence (no Richardson reduction).
+pub const ASYMPTOTIC: f64 = 1e-1;
+
+/// Largest convergence factor per halving the Richardson estimate believes: 2^(2p) of a
+/// composite Gauss rule of order 3.
+pub const MAX_RATE: f64 = 64.0;
+
+/// Smallest convergence factor per halving of a far-off rule taken as converging: a midpoint
+/// rule's 4 and a margin.
+pub const MIN_RATE: f64 = 10.0;
+
+/// A one-point axis has no coarser rule: its error is estimated at the first embedded level
+/// from the same axis with two points, whose error is a quarter of one point's, so
+/// E(1 point) = 4/3 |Gamma(2 points) - Gamma(1 point)|.
+pub const MIDPOINT_FACTOR: f64 = 4.0 / 3.0;
+
+/// Safety factor of the geometric extrapolation of the harmonic tail.
+pub const ALIASING_SAFETY: f64 = 2.0;
+
+/// A point body passing the detector closer than this fraction of the detector's node spacing
+/// is not resolved by any of the rules: Gamma has no error bar there (infinite).
+pub const UNRESOLVED_CLEARANCE: f64 = 0.5;
+
+/// The error bar of a sweep's responses, each field row-major over (configuration, harmonic,
+/// distance) as [`ResponseGrid::responses`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorBar {
+    /// The whole bar, kg/m^2 (`inf` where [`ErrorBar::unresolved`]: no bound).
+    pub error: Vec<f64>,
+    /// Its round-off part alone, kg/m^2.
+    pub roundoff: Vec<f64>,
+    /// The harmonic content the bar is judged against, kg/m^2: 2 / (G m*) times the sum over
+    /// the turning rotors of their largest harmonic n >= 1.
+    pub content: Vec<f64>,
+    /// Where a turning point body passes nearer than [`UNRESOLVED_CLEARANCE`] of the node
+    /// spacing.
+    pub unresolved: Vec<bool>,
+    /// The clearance of the closest turning point body, m (`inf` where none turns).
+    pub clearance: Vec<f64>,
+    /// The detector's largest node spacing, m.
+    pub spacing: f64,
+}
+
+/// One step down of an axis rule: half the cells (the error of a composite Gauss rule of
+/// order p then grows by a steady 2^(2p)), or one Gauss point less in a single cell.
+fn lower(rule: AxisRule) -> AxisRule {
+    if rule.cells >= 2 {
+        AxisRule {
+            cells: rule.cells / 2,
+            order: rule.order,
+        }
+    } else {
+        AxisRule {
+            cells: 1,
+            order: rule.order.saturating_sub(1).max(1),
+        }
+    }
+}
+
+/// `res` one step coarser on every spatial axis (bars, bodies, detector), with the same
+/// angles: the embedded rule of the quadrature indicator.
+pub fn spatially_coarsened(res: &Resolution) -> Resolution {
+    let mut out = *res;
+    for rule in [
+        &mut out.bar.length,
+        &mut out.bar.width,
+        &mut out.bar.height,
+        &mut out.detector.length,
+        &mut out.detector.width,
+        &mut out.detector.height,
+        &mut out.body.radial,
+        &mut out.body.height,
+    ] {
+        *rule = lower(*rule);
+    }
+    out.body.azimuthal = (out.body.azimuthal / 2).max(1);
+    out
+}
+
+/// Picks one spatial axis rule out of a resolution.
+type AxisOf = fn(&mut Resolution) -> &mut AxisRule;
+
+/// Spatial axes of one point (one cell of order 1), which no embedded rule coarsens: for
+/// each, the first embedded level with that axis at two cells of one point.
+fn single_point_variants(res: &Resolution, coarse: &Resolution) -> Vec<Resolution> {
+    let two = AxisRule { cells: 2, order: 1 };
+    let mut out = Vec::new();
+    let volume = res.model == DetectorModel::Volume;
+    let axes: [(AxisRule, AxisOf, bool); 6] = [
+        (res.bar.length, |r| &mut r.bar.length, true),
+        (res.bar.width, |r| &mut r.bar.width, true),
+        (res.bar.height, |r| &mut r.bar.height, true),
+        (res.detector.length, |r| &mut r.detector.length, true),
+        (res.detector.width, |r| &mut r.detector.width, volume),
+        (res.detector.height, |r| &mut r.detector.height, volume),
+    ];
+    for (rule, field, applies) in axes {
+        if applies && rule.points() == 1 {
+            let mut variant = *coarse;
+            *field(&mut variant) = two;
+            out.push(variant);
+        }
+    }
+    out
+}
+
+impl Engine {
+    /// The error bar of `responses`, the responses of `sweep` on `grid` with `mode`;
+    /// `roundoff` is [`Engine::sample_roundoff`] over the grid's distances. With `quadrature`
+    /// the embedded-rule indicator is included (two coarser sweeps, a few per cent of the
+    /// cost); without it, only round-off and aliasing (for a caller that refines every axis
+    /// itself).
+    ///
+    /// # Errors
+    /// Those of the embedded sweeps, and [`crate::Error::Interrupted`] when `cancel` is set.
+    #[allow(clippy::too_many_arguments)] // what produced the responses, one to one
+    pub fn error_bar(
+        &self,
+        grid: &SweepGrid,
+        sweep: &Sweep,
+        responses: &ResponseGrid,
+        roundoff: &[Vec<f64>],
+        mode: &Mode,
+        quadrature: bool,
+        cancel: &AtomicBool,
+    ) -> Result<ErrorBar> {
+        let [nc, nh, nd] = responses.shape;
+        let scale = gamma_per_coefficient(self, mode);
+        let rotors = self.setup.rotor_count();
+        let angles = self.resolution.angles;
+        let computed = self.computed_angle_counts();
+        let turning: Vec<Vec<f64>> = grid
+            .configurations
+            .iter()
+            .map(|c| {
+                c.directions()
+                    .iter()
+                    .map(|d| if *d == Direction::Off { 0.0 } else { 1.0 })
+                    .collect()
+            })
+            .collect();
+        // Per (distance, rotor): round-off of any coefficient, aliasing per harmonic, and the
+        // largest harmonic n >= 1.
+        let mut per_round = vec![0.0; nd * rotors];
+        let mut per_alias = vec![0.0; nd * rotors * nh];
+        let mut largest = vec![0.0; nd * rotors];
+        for i in 0..nd {
+            for k in 0..rotors {
+                let mags: Vec<f64> = sweep.coefficients()[i][k]
+                    .iter()
+                    .map(|c| c.norm())
+                    .collect();
+                let size: f64 = mags.iter().sum();
+                let fft = f64::EPSILON * (angles as f64).log2().max(1.0) * 2.0 * size;
+                per_round[i * rotors + k] =
+                    ROUNDOFF_COVERAGE * roundoff[i][k] / (computed[k] as f64).sqrt() + fft;
+                largest[i * rotors + k] = mags.iter().skip(1).fold(0.0f64, |a, &b| a.max(b));
+                for (j, &n) in grid.harmonics.iter().enumerate() {
+                    per_alias[(i * rotors + k) * nh + j] = aliasing(&mags, n, angles);
+                }
+            }
+        }
+        let at = |c: usize, j: usize, i: usize| (c * nh + j) * nd + i;
+        let size = nc * nh * nd;
+        let (mut round, mut error, mut content) =
+            (vec![0.0; size], vec![0.0; size], vec![0.0; size]);
+        for (c, t) in turning.iter().enumerate() {
+            for j in 0..nh {
+                for i in 0..nd {
+                    let (mut r, mut a, mut top) = (0.0, 0.0, 0.0);
+                    for k in 0..rotors {
+                        r += per_round[i * rotors + k] * t[k];
+                        a += per_alias[(i * rotors + k) * nh + j] * t[k];
+                        top += largest[i * rotors + k] * t[k];
+                    }
+                    round[at(c, j, i)] = scale * r;
+                    error[at(c, j, i)] = scale * r + scale * a;
+                    content[at(c, j, i)] = 2.0 * scale * top;
+                }
+            }
+        }
+        if quadrature {
+            let gamma: Vec<_> = responses.responses.iter().map(|r| r.gamma).collect();
+            let coarse = spatially_coarsened(&self.resolution);
+            let level1 = self.embedded_gamma(grid, &coarse, mode, cancel)?;
+            let level2 = self.embedded_gamma(grid, &spatially_coarsened(&coarse), mode, cancel)?;
+            for (e, ((g, c1), c2)) in error.iter_mut().zip(gamma.iter().zip(&level1).zip(&level2)) {
+                *e += quadrature_estimate(g.norm(), (c1 - g).norm(), (c2 - c1).norm());
+            }
+            for variant in single_point_variants(&self.resolution, &coarse) {
+                let two = self.embedded_gamma(grid, &variant, mode, cancel)?;
+                for (e, (t, c1)) in error.iter_mut().zip(two.iter().zip(&level1)) {
+                    *e += QUADRATURE_SAFETY * MIDPOINT_FACTOR * (t - c1).norm();
+                }
+            }
+        }
+        let (unresolved, clearance, spacing) = unresolved(&self.setup, &self.resolution, grid);
+        for (e, &u) in error.iter_mut().zip(&unresolved) {
+            if u {
+                *e = f64::INFINITY;
+            }
+        }
+        Ok(ErrorBar {
+            error,
+            roundoff: round,
+            content,
+            unresolved,
+            clearance,
+            spacing,
+        })
+    }
+
+    /// Gamma on `grid` at resolution `res` (an embedded rule), row-major as the responses.
+    fn embedded_gamma(
+        &self,
+        grid: &SweepGrid,
+        res: &Resolution,
+        mode: &Mode,
+        cancel: &AtomicBool,
+    ) -> Result<Vec<num_complex::Complex64>> {
+        let engine = Engine::for_distances(
+            self.setup.clone(),
+            *res,
+            mode,
+            Budget::forced(true),
+            grid.distances.len(),
+        )?;
+        let sweep =
+            engine.sweep_cancellable(&grid.distances, cancel, |_, _| ControlFlow::Continue(()))?;
+        Ok(grid
+            .responses(&sweep, mode)?
+            .responses
+            .iter()
+            .map(|r| r.gamma)
+            .collect())
+    }
+}
+
+/// Where a turning point body passes the detector closer than [`UNRESOLVED_CLEARANCE`] of
+/// its node spacing on `grid`, row-major (configuration, harmonic, distance); the clearance of
+/// the closest turning point body (m, `inf` where none turns); the spacing (m).
+///
+/// The clearance is the gap between the body's swept volume and the detector's box over a
+/// full turn ([`Setup::clearance`]). A bar or a cylinder, whose own quadrature spreads its
+/// mass, is left to the embedded rules.
+pub fn unresolved(
+    setup: &Setup,
+    resolution: &Resolution,
+    grid: &SweepGrid,
+) -> (Vec<bool>, Vec<f64>, f64) {
+    let spacing = detector_spacing(setup, resolution);
+    let bars = setup.bars.len();
+    let points: Vec<bool> = (0..setup.rotor_count())
+        .map(|k| k >= bars && matches!(setup.bodies[k - bars].shape, BodyShape::Points(_)))
+        .collect();
+    let size = grid.configurations.len() * grid.harmonics.len() * grid.distances.len();
+    let (mut mask, mut nearest) = (Vec::with_capacity(size), Vec::with_capacity(size));
+    for config in &grid.configurations {
+        let gaps: Vec<f64> = grid
+            .distances
+            .iter()
+            .map(|&d0| {
+                config
+                    .directions()
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, d)| points[*k] && **d != Direction::Off)
+                    .map(|(k, _)| setup.clearance(k, d0))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        for _ in &grid.harmonics {
+            mask.extend(gaps.iter().map(|g| *g < UNRESOLVED_CLEARANCE * spacing));
+            nearest.extend_from_slice(&gaps);
+        }
+    }
+    (mask, nearest, spacing)
+}
+
+/// The detector's largest node spacing, m: each axis's cell width over its Gauss order (its
+/// length, and in the volume model its cross section).
+fn detector_spacing(setup: &Setup, resolution: &Resolution) -> f64 {
+    let beam = &setup.detector;
+    let rule = &resolution.detector;
+    let along = |size: f64, r: AxisRule| size / r.cells as f64 / r.order as f64;
+    let mut spacing = along(beam.length, rule.length);
+    if resolution.model == DetectorModel::Volume {
+        spacing = spacing
+            .max(along(beam.width, rule.width))
+            .max(along(beam.height, rule.height));
+    }
+    spacing
+}
+
+/// 2 / (G m*): Gamma = 2 c_n / (G m*) with the modal mass the responses use (paper Eq. 2):
+/// the beam's for the first bending mode, the projected mode's own for any other.
+pub fn gamma_per_coefficient(engine: &Engine, mode: &Mode) -> f64 {
+    let setup = engine.setup();
+    let modal_mass = if mode.is_first_bending() {
+        setup.detector.modal_mass()
+    } else {
+        mode.modal_mass(&setup.detector)
+    };
+    2.0 / (setup.gravitational_constant * modal_mass)
+}
+
+/// |c_{N-n}| + |c_{N+n}| of one rotor, extrapolated from the tail of its harmonics `mags`
+/// (n = 0 ..= N/2): the last resolved harmonics h - 1, h - 2 (h = N/2) and the two below them
+/// give the decay per harmonic q (over two steps, as a half-turn-symmetric rotor has even
+/// harmonics only); |c_{N-n}| ~ |c_{h-1}| q^(N-n-(h-1)), and |c_{N+n}| is smaller still.
+fn aliasing(mags: &[f64], n: usize, angles: usize) -> f64 {
+    let h = angles / 2;
+    if h < 5 {
+        // Too few harmonics for a tail: the largest one bounds it.
+        let tail = mags.iter().skip(1).fold(0.0f64, |a, &b| a.max(b));
+        return 2.0 * ALIASING_SAFETY * tail;
+    }
+    let top = mags[h - 1].max(mags[h - 2]);
+    let below = mags[h - 3].max(mags[h - 4]);
+    let q = if below > 0.0 {
+        (top / below).sqrt()
+    } else {
+        1.0
+    };
+    let q = if q.is_nan() { 1.0 } else { q.clamp(0.0, 1.0) };
+    let steps = (angles as f64 - n as f64 - (h as f64 - 1.5)).max(0.0);
+    2.0 * ALIASING_SAFETY * top * q.powf(steps)
+}
+
+/// |Gamma - Gamma*| from the full rule and two embedded ones, by Richardson's argument.
+///
+/// With an error shrinking by rho per refinement, d1 = |Gamma_c - Gamma| = (rho - 1) E and
+/// d2 = |Gamma_cc - Gamma_c| = rho d1, so E = d1 / (rho - 1) with rho = d2 / d1, kept within
+/// 2 .. [`MAX_RATE`]. Where the first embedded rule is far off (d1 above [`ASYMPTOTIC`] of
+/// |Gamma|) and rho is below [`MIN_RATE`] (not converging yet) the larger difference is the
+/// indicator, and where rho is above what a steady rate explains, d1 itself.
+fn quadrature_estimate(gamma: f64, d1: f64, d2: f64) -> f64 {
+    let rho = if d1 > 0.0 { d2 / d1 } else { f64::INFINITY };
+    let richardson = d1 / (rho - 1.0).clamp(1.0, MAX_RATE - 1.0);
+    let far_off = d1 > ASYMPTOTIC * gamma;
+    let estimate = if far_off && rho < MIN_RATE {
+        d1.max(d2)
+    } else if far_off && rho > MAX_RATE {
+        d1
+    } else {
+        richardson
+    };
+    QUADRATURE_SAFETY * estimate
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Engine, Mode, Resolution, Setup, SweepGrid};
+
+    fn bar_of(setup: Setup, res: Resolution, d0: &[f64], quadrature: bool) -> (ErrorBar, Vec<f64>) {
+        let mode = Mode::Bending(setup.detector.mode().unwrap());
+        let names = crate::all_names(setup.rotor_count()).unwrap();
+        let grid = SweepGrid::new(&setup, &res, &names, &[2, 4], d0).unwrap();
+        let engine = Engine::new(setup, res).unwrap();
+        let never = AtomicBool::new(false);
+        let sweep = engine.sweep(d0).unwrap();
+        let responses = grid.responses(&sweep, &mode).unwrap();
+        let roundoff = engine.sample_roundoff(d0, &never).unwrap();
+        let bar = engine
+            .error_bar(
+                &grid, &sweep, &responses, &roundoff, &mode, quadrature, &never,
+            )
+            .unwrap();
+        let gamma = responses.responses.iter().map(|r| r.gamma.norm()).collect();
+        (bar, gamma)
+    }
+
+    #[test]
+    fn the_paper_setup_at_the_default_resolution_is_converged_within_its_bar() {
+        let (bar, gamma) = bar_of(
+            Setup::paper(),
+            Resolution::converged(),
+            &[0.3, 0.45, 0.6],
+            true,
+        );
+        for (e, g) in bar.error.iter().zip(&gamma) {
+            assert!(
+                e.is_finite() && *e > 0.0 && e / g < 1e-3,
+                "bar {e:e} of {g:e}"
+            );
+        }
+        // Round-off is part of the bar, and far below it this close.
+        for (r, e) in bar.roundoff.iter().zip(&bar.error) {
+            assert!(*r > 0.0 && r <= e);
+        }
+        assert!(bar.unresolved.iter().all(|u| !u));
+        assert!(bar.clearance.iter().all(|c| c.is_infinite()));
+    }
+
+    #[test]
+    fn a_coarse_bar_covers_its_error_against_a_finer_run() {
+        let mut coarse = Resolution::converged();
+        coarse.bar.length = AxisRule { cells: 2, order: 2 };
+        coarse.detector.length = AxisRule { cells: 2, order: 3 };
+        let mut fine = coarse;
+        fine.bar.length = AxisRule {
+            cells: 16,
+            order: 6,
+        };
+        fine.detector.length = AxisRule {
+            cells: 32,
+            order: 6,
+        };
+        let d0 = [0.3, 0.4, 0.5];
+        let (bar, gamma) = bar_of(Setup::paper(), coarse, &d0, true);
+        let (_, reference) = bar_of(Setup::paper(), fine, &d0, false);
+        for ((e, g), r) in bar.error.iter().zip(&gamma).zip(&reference) {
+            assert!(
+                *e >= (g - r).abs(),
+                "bar {e:e} below the error {:e}",
+                (g - r).abs()
+            );
+        }
+        // Without the embedded rules, only round-off and aliasing: much smaller here.
+        let (plain, _) = bar_of(Setup::paper(), coarse, &d0, false);
+        assert!(plain.error.iter().zip(&bar.error).all(|(p, q)| p < q));
+    }
+
+    #[test]
+    fn the_richardson_estimate_follows_the_convergence_rate() {
+        // A steady factor 16 per refinement: E = d1 / 15, times the safety factor.
+        assert!(
+            (quadrature_estimate(1.0, 1e-4, 1.6e-3) - QUADRATURE_SAFETY * 1e-4 / 15.0).abs()
+                < 1e-18
+        );
+        // Identical rules: no quadrature error.
+        assert_eq!(quadrature_estimate(1.0, 0.0, 0.0), 0.0);
+        // Far off and not converging: the larger change.
+        assert_eq!(quadrature_estimate(1.0, 0.5, 0.8), QUADRATURE_SAFETY * 0.8);
+        // Far off and faster than any steady rate: the first change itself.
+        assert_eq!(quadrature_estimate(1.0, 0.5, 50.0), QUADRATURE_SAFETY * 0.5);
+    }
+
+    #[test]
+    fn the_aliasing_tail_is_extrapolated_from_the_last_harmonics() {
+        // |c_n| = 2^-n over 16 angles (h = 8): the larger of the last two resolved harmonics is
+        // |c_6|, the decay q = 1/2 per harmonic, and harmonic n = 2 aliases with 14 = N - n:
+        // |c_6| q^(16 - 2 - 6.5) = 2^-6 2^-7.5.
+        let mags: Vec<f64> = (0..=8).map(|n| 0.5f64.powi(n)).collect();
+        let want = 2.0 * ALIASING_SAFETY * 0.5f64.powi(6) * 0.5f64.powf(7.5);
+        assert!((aliasing(&mags, 2, 16) - want).abs() < 1e-15 * want);
+        // Too few harmonics for a tail: the largest n >= 1 bounds it.
+        assert_eq!(
+            aliasing(&[5.0, 1.0, 3.0, 2.0], 1, 6),
+            2.0 * ALIASING_SAFETY * 3.0
+        );
+    }
+
+    #[test]
+    fn the_embedded_rules_are_one_step_coarser_on_every_spatial_axis() {
+        let res = Resolution::converged();
+        let c = spatially_coarsened(&res);
+        assert_eq!(c.bar.length.cells, res.bar.length.cells / 2);
+        assert_eq!(c.bar.height.order, res.bar.height.order - 1);
+        assert_eq!(c.body.azimuthal, res.body.azimuthal / 2);
+        assert_eq!(c.angles, res.angles);
+        assert_eq!(
+            lower(AxisRule { cells: 1, order: 1 }),
+            AxisRule { cells: 1, order: 1 }
+        );
+    }
+}
