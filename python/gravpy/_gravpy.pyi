@@ -7,6 +7,8 @@ import numpy.typing as npt
 
 __all__ = [
     "G_CODATA_2018",
+    "NOISE_CONTENT",
+    "RELATIVE_WARNING",
     "__version__",
     "angular_samples",
     "body_field",
@@ -28,11 +30,13 @@ __all__ = [
     "paper_setup",
     "parse_setup",
     "phase_transfer",
+    "precision_verdict",
     "rotor_series",
     "setup_schema",
     "setup_to_toml",
     "simulate_jitter",
     "sweep",
+    "table2",
     "unresolved",
     "validate_resolution",
     "validate_setup",
@@ -40,6 +44,8 @@ __all__ = [
 
 __version__: str
 G_CODATA_2018: float
+RELATIVE_WARNING: float
+NOISE_CONTENT: float
 
 def paper_setup() -> dict[str, Any]: ...
 def parse_setup(text: str) -> dict[str, Any]: ...
@@ -70,6 +76,23 @@ def sweep(
     mode_samples: Optional[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]] = None,
     force: bool = False,
     error_bar: Optional[str] = None,
+) -> dict[str, Any]: ...
+def precision_verdict(
+    gamma_abs: npt.NDArray[np.float64],
+    error: npt.NDArray[np.float64],
+    roundoff: npt.NDArray[np.float64],
+    content: npt.NDArray[np.float64],
+) -> tuple[Optional[tuple[int, float, bool]], Optional[tuple[int, float, bool]]]: ...
+def table2(
+    setup: dict[str, Any],
+    d0: list[float],
+    resolution: dict[str, Any],
+    configs: list[str],
+    harmonics: list[int],
+    method: str,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], object]] = None,
+    force: bool = False,
 ) -> dict[str, Any]: ...
 def unresolved(
     setup: dict[str, Any],

@@ -76,7 +76,7 @@
 //! | [`detector`] | `beam`, `modes`, `spline`, `nodes` | the free-free beam, its mode shapes (analytic or sampled), the quadrature nodes on it | numerics |
 //! | `kernel` (its API in [`low_level`]) | `dispatch`, `packed`, `portable`, `x86` | the force kernel: Newton's law between point masses and nodes, projected on the mode | geometry, detector |
 //! | [`setup`] | `experiment`, `validation`, `spec`, `conversion`, `toml_file`, `schema` | the experiment and its checks; the setup file, its TOML form and its JSON schema | geometry, detector, numerics |
-//! | [`engine`] | `sweep`, `configuration`, `response`, `grid`, `field`, `error_bar`, `mirror_fold` | the sweep over distances, configurations by superposition, the detector's response, the response grid | kernel, setup, geometry, detector, numerics |
+//! | [`engine`] | `sweep`, `configuration`, `response`, `grid`, `field`, `error_bar`, `precision_guard`, `mirror_fold` | the sweep over distances, configurations by superposition, the detector's response, the response grid | kernel, setup, geometry, detector, numerics |
 //! | [`dynamics`] | `oscillator`, `noise`, `jitter`, `modal`, `energy` | phase jitter, higher modes with the suspension, energy flow | engine, setup, detector |
 //! | [`error`], [`limits`] | | the error type; the caps and the cost budget | - |
 //! | `parallel` ([`with_threads`]), [`cancel`] | `pools`, `iter` | thread pools, or the calling thread without the `parallel` feature; cancellation (Ctrl-C) | limits |

@@ -62,42 +62,30 @@ pub fn sweep<'py>(
     let setup = setup_from_py(setup)?;
     let mode = mode_from_py(&setup, mode, mode_samples)?;
     let resolution = resolution_from_py(resolution)?;
-    let grid = SweepGrid::new(&setup, &resolution, &configs, &harmonics, d0.as_slice()?)
-        .map_err(KernelError)?;
-    let budget = Budget::forced(force);
-    let engine = Engine::for_distances(setup, resolution, &mode, budget, grid.distances.len())
-        .map_err(KernelError)?;
-    let sweep = interruptible_with_progress(py, progress.as_ref(), |cancel, counters| {
-        counters
-            .total
-            .store(grid.distances.len(), std::sync::atomic::Ordering::Relaxed);
-        with_threads(threads, || {
-            engine.sweep_cancellable(&grid.distances, cancel, |done, _| {
-                counters
-                    .done
-                    .store(done, std::sync::atomic::Ordering::Relaxed);
-                std::ops::ControlFlow::Continue(())
-            })
-        })
-        .and_then(|r| r)
-    })?;
-    // The responses first: an overflowing response is the error to report, before the
-    // round-off scale of the same overflowing terms.
-    let responses = grid.responses(&sweep, &mode).map_err(KernelError)?;
-    let roundoff = interruptible(py, |cancel| {
-        with_threads(threads, || engine.sample_roundoff(&grid.distances, cancel)).and_then(|r| r)
-    })?;
-    let bar = match quadrature {
-        Some(quadrature) => Some(interruptible(py, |cancel| {
-            with_threads(threads, || {
-                engine.error_bar(
-                    &grid, &sweep, &responses, &roundoff, &mode, quadrature, cancel,
-                )
-            })
-            .and_then(|r| r)
-        })?),
-        None => None,
-    };
+    let run = SweepRun::compute(
+        py,
+        SweepRequest {
+            setup,
+            resolution,
+            mode,
+            distances: d0.as_slice()?,
+            configs: &configs,
+            harmonics: &harmonics,
+            threads,
+            force,
+            quadrature,
+        },
+        progress.as_ref(),
+    )?;
+    let SweepRun {
+        engine,
+        grid,
+        sweep,
+        responses,
+        roundoff,
+        bar,
+        mode,
+    } = run;
     let out = grid_dict(py, &engine, &sweep, &responses)?;
     if let Some(bar) = bar {
         let shape = responses.shape;
@@ -137,6 +125,99 @@ pub fn sweep<'py>(
         gravkernel::engine::error_bar::gamma_per_coefficient(&engine, &mode),
     )?;
     Ok(out)
+}
+
+/// What a sweep is asked for, converted from Python.
+pub(crate) struct SweepRequest<'a> {
+    pub setup: gravkernel::Setup,
+    pub resolution: gravkernel::Resolution,
+    pub mode: Mode,
+    pub distances: &'a [f64],
+    pub configs: &'a [String],
+    pub harmonics: &'a [usize],
+    pub threads: Option<usize>,
+    pub force: bool,
+    /// `None`: no error bar; `Some(true)`: the full bar; `Some(false)`: round-off and aliasing.
+    pub quadrature: Option<bool>,
+}
+
+/// A sweep's results: the coefficients, the responses on the grid, the round-off scale and
+/// (when asked for) the error bar.
+pub(crate) struct SweepRun {
+    pub engine: Engine,
+    pub grid: SweepGrid,
+    pub sweep: Sweep,
+    pub responses: ResponseGrid,
+    pub roundoff: Vec<Vec<f64>>,
+    pub bar: Option<gravkernel::ErrorBar>,
+    pub mode: Mode,
+}
+
+impl SweepRun {
+    /// Runs `request` with the GIL released, interruptible, reporting to `progress`.
+    pub(crate) fn compute(
+        py: Python<'_>,
+        request: SweepRequest<'_>,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let SweepRequest {
+            setup,
+            resolution,
+            mode,
+            distances,
+            configs,
+            harmonics,
+            threads,
+            force,
+            quadrature,
+        } = request;
+        let grid = SweepGrid::new(&setup, &resolution, configs, harmonics, distances)
+            .map_err(KernelError)?;
+        let budget = Budget::forced(force);
+        let engine = Engine::for_distances(setup, resolution, &mode, budget, grid.distances.len())
+            .map_err(KernelError)?;
+        let sweep = interruptible_with_progress(py, progress, |cancel, counters| {
+            counters
+                .total
+                .store(grid.distances.len(), std::sync::atomic::Ordering::Relaxed);
+            with_threads(threads, || {
+                engine.sweep_cancellable(&grid.distances, cancel, |done, _| {
+                    counters
+                        .done
+                        .store(done, std::sync::atomic::Ordering::Relaxed);
+                    std::ops::ControlFlow::Continue(())
+                })
+            })
+            .and_then(|r| r)
+        })?;
+        // The responses first: an overflowing response is the error to report, before the
+        // round-off scale of the same overflowing terms.
+        let responses = grid.responses(&sweep, &mode).map_err(KernelError)?;
+        let roundoff = interruptible(py, |cancel| {
+            with_threads(threads, || engine.sample_roundoff(&grid.distances, cancel))
+                .and_then(|r| r)
+        })?;
+        let bar = match quadrature {
+            Some(quadrature) => Some(interruptible(py, |cancel| {
+                with_threads(threads, || {
+                    engine.error_bar(
+                        &grid, &sweep, &responses, &roundoff, &mode, quadrature, cancel,
+                    )
+                })
+                .and_then(|r| r)
+            })?),
+            None => None,
+        };
+        Ok(Self {
+            engine,
+            grid,
+            sweep,
+            responses,
+            roundoff,
+            bar,
+            mode,
+        })
+    }
 }
 
 /// The dict of arrays [`sweep`] returns.
@@ -233,7 +314,7 @@ pub fn field<'py>(
 }
 
 /// The detector mode from its name (`bending1` when neither is given) or its samples.
-fn mode_from_py(
+pub(crate) fn mode_from_py(
     setup: &gravkernel::Setup,
     name: Option<&str>,
     samples: Option<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>,

@@ -6,6 +6,7 @@ mod convert;
 mod dynamics;
 mod embedding;
 mod errors;
+mod table2;
 
 use convert::{resolution_from_py, setup_from_py, to_py};
 use errors::{conversion_error, KernelError};
@@ -172,6 +173,14 @@ fn fit_power_law(x: Vec<f64>, y: Vec<f64>, method: &str) -> PyResult<(f64, f64, 
 fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("G_CODATA_2018", gravkernel::G_CODATA_2018)?;
+    m.add(
+        "RELATIVE_WARNING",
+        gravkernel::engine::precision_guard::RELATIVE_WARNING,
+    )?;
+    m.add(
+        "NOISE_CONTENT",
+        gravkernel::engine::precision_guard::NOISE_CONTENT,
+    )?;
     m.add_function(wrap_pyfunction!(paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(parse_setup, m)?)?;
     m.add_function(wrap_pyfunction!(validate_setup, m)?)?;
@@ -191,6 +200,8 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fit_power_law, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(compute::unresolved, m)?)?;
+    m.add_function(wrap_pyfunction!(table2::table2, m)?)?;
+    m.add_function(wrap_pyfunction!(table2::precision_verdict, m)?)?;
     m.add_function(wrap_pyfunction!(compute::angular_samples, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::phase_transfer, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::simulate_jitter, m)?)?;

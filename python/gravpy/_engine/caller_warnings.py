@@ -19,7 +19,7 @@ __all__ = ["NumericalAccuracyWarning", "warn_at_caller"]
 
 class NumericalAccuracyWarning(UserWarning):
     """A result whose numerical error bar exceeds the relative threshold
-    (:data:`gravpy._engine.error_bar.RELATIVE_WARNING`, or ``tolerance`` of the opt-in full
+    (:data:`gravpy._engine.accuracy.RELATIVE_WARNING`, or ``tolerance`` of the opt-in full
     estimate), or has no bound at all."""
 
 #: The gravpy package folder, spelt as the code objects of its modules spell it.

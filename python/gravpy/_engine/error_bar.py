@@ -16,20 +16,11 @@ import numpy as np
 
 from .. import _gravpy
 from .arrays import FloatArray
+from .accuracy import NOISE_CONTENT, RELATIVE_WARNING, unresolved_warning
 from .caller_warnings import NumericalAccuracyWarning, warn_at_caller
 from .resolution import Resolution
 
 __all__ = ["NOISE_CONTENT", "RELATIVE_WARNING", "harmonic_content", "unresolved", "warn_unresolved"]
-
-#: Relative error bar of |Gamma| above which a sweep warns (NumericalAccuracyWarning; on the
-#: CLI a "gravpy: warning:" line); at or above 1 the result is refused as noise unless forced.
-RELATIVE_WARNING = 1e-3
-
-#: A result at or below its error bar is refused as noise only where the round-off is also at
-#: least this fraction of the rotors' harmonic content (the far field, where every harmonic
-#: drowns): a harmonic that symmetry makes zero is then reported as zero within its bar.
-NOISE_CONTENT = 1e-3
-
 
 def _turning(name: str) -> list[bool]:
     """Which rotors of configuration ``name`` turn (an "off" rotor adds nothing for n >= 1)."""
@@ -63,12 +54,8 @@ def warn_unresolved(setup: dict[str, Any], distances: FloatArray, resolution: Re
         return
     i, j, k = (int(x) for x in np.unravel_index(int(np.argmax(mask)), mask.shape))
     warn_at_caller(
-        f"Gamma has no numerical error bound (its accuracy is unknown) at {names[i]}, "
-        f"n = {harmonics[j]}, d0 = {float(distances[k]):g} m ({int(np.sum(mask))} of "
-        f"{mask.size} values): a point body passes {1e3 * clearance[i, j, k]:.3g} mm from "
-        f"the detector, nearer than half its node spacing ({1e3 * spacing:.3g} mm), which "
-        "cannot resolve it; use more detector_length cells or a higher order "
-        "(--detector-cells, --detector-order), or a larger d0",
+        unresolved_warning(names[i], harmonics[j], float(distances[k]), int(np.sum(mask)),
+                           int(mask.size), float(clearance[i, j, k]), spacing),
         NumericalAccuracyWarning,
     )
 

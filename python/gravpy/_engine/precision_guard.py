@@ -10,7 +10,9 @@ import numpy as np
 
 from .arrays import ComplexArray, FloatArray, IntArray
 from .caller_warnings import NumericalAccuracyWarning, warn_at_caller
-from .error_bar import NOISE_CONTENT, RELATIVE_WARNING, harmonic_content, warn_unresolved
+from .. import _gravpy
+from .accuracy import accuracy_warning, noise_refusal
+from .error_bar import harmonic_content, warn_unresolved
 from .resolution import Resolution
 from .setups import Setup
 from ..errors import GravpyError
@@ -72,38 +74,23 @@ def check_precision(result: _Sweep, error_estimate: bool, tolerance: float,
 def _guard(names: list[str], harmonics: list[int], d0: FloatArray, gamma: ComplexArray,
            error: FloatArray, roundoff: FloatArray, content: FloatArray, force: bool) -> None:
     """The default-on precision guard (docs/design.md, "Error model"): refuse round-off noise
-    unless forced, warn above the threshold. Entries without a bound (an infinite bar, warned
-    about by :func:`~gravpy._engine.error_bar.warn_unresolved`) are left out."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        relative = np.where(np.isinf(error), 0.0, np.where(error > 0, error / np.abs(gamma), 0.0))
-    far = roundoff >= 0.5 * error
+    unless forced, warn above the threshold. The decision is gravkernel's
+    (``precision_verdict``); entries without a bound (an infinite bar, warned about by
+    :func:`~gravpy._engine.error_bar.warn_unresolved`) are left out."""
+    gamma_abs = np.abs(gamma)
+    noise, warning = _gravpy.precision_verdict(
+        np.ascontiguousarray(gamma_abs, dtype=np.float64), np.ascontiguousarray(error, dtype=np.float64),
+        np.ascontiguousarray(roundoff, dtype=np.float64), np.ascontiguousarray(content, dtype=np.float64),
+    )
 
-    def where(index: tuple[int, ...]) -> str:
-        i, j, k = index
-        return f"{names[i]}, n = {harmonics[j]}, d0 = {float(d0[k]):g} m"
+    def place(flat: int) -> tuple[str, int, float, tuple[int, ...]]:
+        at = tuple(int(x) for x in np.unravel_index(flat, gamma_abs.shape))
+        return names[at[0]], harmonics[at[1]], float(d0[at[2]]), at
 
-    # Refused: round-off at or above the value where it also swamps the rotors' harmonic
-    # content (the far field). A harmonic that symmetry makes zero is zero within its bar, and
-    # a quadrature indicator above the value comes from coarser rules (pessimistic before
-    # they converge): both are warned about, not refused.
-    noise = (relative >= 1.0) & far & (roundoff >= NOISE_CONTENT * content)
-    if noise.any() and not force:
-        at = tuple(int(x) for x in np.unravel_index(int(np.argmax(np.where(noise, relative, 0.0))),
-                                                    relative.shape))
-        raise GravpyError(
-            f"d0 = {float(d0[at[2]]):g} m: the numerical error bar of Gamma ({where(at)}) is "
-            f"{float(error[at]):.2e} kg/m^2, at least |Gamma| = {abs(complex(gamma[at])):.2e}: "
-            "the result is noise from round-off (cancellation in the far field), below any "
-            "precision; use a smaller d0, or pass --force (force=True) to report it anyway"
-        )
-    at = tuple(int(x) for x in np.unravel_index(int(np.argmax(relative)), relative.shape))
-    rel = float(relative[at])
-    if rel > RELATIVE_WARNING:
-        cause = ("round-off (cancellation in the far field)" if far[at]
-                 else "discretisation (the resolution has not converged)")
-        status = (" (the value is noise)" if far[at] else " (the value may be noise)") if rel >= 1.0 else ""
-        warn_at_caller(
-            f"the numerical error bar of Gamma reaches {rel:.1e} of |Gamma| at {where(at)}{status}, "
-            f"above the accuracy threshold {RELATIVE_WARNING:.0e}: mostly {cause}",
-            NumericalAccuracyWarning,
-        )
+    if noise is not None and not force:
+        name, n, distance, at = place(noise[0])
+        raise GravpyError(noise_refusal(name, n, distance, float(error[at]), float(gamma_abs[at])))
+    if warning is not None:
+        name, n, distance, _ = place(warning[0])
+        warn_at_caller(accuracy_warning(name, n, distance, warning[1], warning[2]),
+                       NumericalAccuracyWarning)

@@ -283,7 +283,7 @@ def sweep(
     error_bar : bool
         Report ``gamma_error``, the numerical error bar (a few per cent of the cost), and
         guard on it: a ``NumericalAccuracyWarning`` where it exceeds
-        :data:`~gravpy._engine.error_bar.RELATIVE_WARNING` (1e-3) of |Gamma|, and a
+        :data:`~gravpy._engine.accuracy.RELATIVE_WARNING` (1e-3) of |Gamma|, and a
         :class:`~gravpy.errors.GravpyError` naming d0 where it reaches |Gamma| itself (the
         result is round-off or discretisation noise) unless ``force``.
 

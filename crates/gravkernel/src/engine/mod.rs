@@ -11,6 +11,7 @@ pub mod error_bar;
 pub mod field;
 pub mod grid;
 mod mirror_fold;
+pub mod precision_guard;
 pub mod response;
 pub mod rotor_forces;
 pub mod roundoff;
@@ -23,6 +24,7 @@ pub use configuration::{
 pub use error_bar::ErrorBar;
 pub use field::check_field_points;
 pub use grid::{ResponseGrid, SweepGrid};
+pub use precision_guard::{precision_verdict, Flagged, Verdict};
 pub use response::{
     gravitational_wave_power, gravitational_wave_power_of_inertia, rotor_gravitational_wave_power,
     Response,
