@@ -108,7 +108,12 @@ pub fn table2<'py>(
         },
         progress.as_ref(),
     )?;
-    let bar = run.bar.as_ref().expect("the error bar was asked for");
+    let Some(bar) = run.bar.as_ref() else {
+        return Err(KernelError(gravkernel::Error::Internal(
+            "the sweep returned no error bar".into(),
+        ))
+        .into());
+    };
     let [nc, nh, nd] = run.responses.shape;
     let gamma_abs: Vec<f64> = run
         .responses
@@ -128,25 +133,23 @@ pub fn table2<'py>(
             )
         })
     };
-    let mut rows = Some(Vec::with_capacity(nc * nh));
-    'fits: for (c, name) in configs.iter().enumerate() {
-        for (j, &n) in harmonics.iter().enumerate() {
+    // None when some fit fails: the caller then takes the general path, which words it.
+    let rows: Option<Vec<_>> = configs
+        .iter()
+        .enumerate()
+        .flat_map(|(c, name)| {
+            harmonics
+                .iter()
+                .enumerate()
+                .map(move |(j, &n)| (c, name, j, n))
+        })
+        .map(|(c, name, j, n)| {
             let start = (c * nh + j) * nd;
-            match fit_power_law(&run.grid.distances, &gamma_abs[start..start + nd], method) {
-                Ok(fit) => rows.as_mut().expect("set above").push((
-                    name.clone(),
-                    n,
-                    fit.exponent,
-                    fit.gamma,
-                    fit.r2,
-                )),
-                Err(_) => {
-                    rows = None;
-                    break 'fits;
-                }
-            }
-        }
-    }
+            fit_power_law(&run.grid.distances, &gamma_abs[start..start + nd], method)
+                .ok()
+                .map(|fit| (name.clone(), n, fit.exponent, fit.gamma, fit.r2))
+        })
+        .collect();
     let count = bar.unresolved.iter().filter(|u| **u).count();
     let unresolved = bar
         .unresolved
