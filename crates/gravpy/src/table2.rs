@@ -114,7 +114,7 @@ pub fn table2<'py>(
         ))
         .into());
     };
-    let [nc, nh, nd] = run.responses.shape;
+    let [_, nh, nd] = run.responses.shape;
     let gamma_abs: Vec<f64> = run
         .responses
         .responses
