@@ -106,7 +106,8 @@ def test_table2_exponents_match_curve_fit() -> None:
 
 def test_import_and_table2_leave_scipy_matplotlib_and_tqdm_unimported() -> None:
     """The fast path: ``import gravpy`` and a whole ``gravpy table2 --model 1d`` run without
-    importing scipy, matplotlib or tqdm (they are imported only where used), numpy.ma,
+    importing numpy (gravpy.analysis.table2_plain), scipy, matplotlib or tqdm (they are imported
+    only where used),
     multiprocessing and concurrent.futures (for workers and executors), or the other commands'
     modules and analyses (each command's run imports its own)."""
     import subprocess
@@ -114,7 +115,8 @@ def test_import_and_table2_leave_scipy_matplotlib_and_tqdm_unimported() -> None:
 
     code = (
         "import contextlib, io, sys\n"
-        "heavy = ('scipy', 'matplotlib', 'tqdm', 'numpy.ma', 'gravpy.analysis.estimate',\n"
+        "heavy = ('numpy', 'scipy', 'matplotlib', 'tqdm', 'gravpy._engine.sweep',\n"
+        "         'gravpy.analysis.paper', 'gravpy.analysis.fits', 'gravpy.analysis.estimate',\n"
         "         'gravpy.analysis.sdof', 'gravpy.analysis.uncertainty', 'gravpy.analysis.budget',\n"
         "         'gravpy.io.measurements', 'gravpy.io.sweeps', 'multiprocessing',\n"
         "         'concurrent.futures', 'gravpy.cli.plots', 'gravpy.cli.dynamics',\n"

@@ -26,12 +26,13 @@ import numbers
 import sys
 import types
 import typing
-from typing import Any, Callable, TypeVar
-
-import numpy as np
-import numpy.typing as npt
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 from ..errors import ArgumentTypeError, InvalidValueError
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
 
 __all__ = ["checked", "check_fields", "real_array"]
 
@@ -41,8 +42,41 @@ F = TypeVar("F", bound=Callable[..., Any])
 #: distances is refused by its count cap, not iterated here).
 _MAX_ITEMS_CHECKED = 100_000
 _UNCHECKED = object()
-#: The members of numpy's ArrayLike union (a Union holding all of them is array-like).
-_ARRAY_LIKE = set(typing.get_args(npt.ArrayLike))
+
+
+def _numpy() -> Any:
+    """numpy when something has imported it, else None. Without numpy in the process no value
+    can be a numpy object and no annotation a numpy type, so every numpy case of the checks
+    below is then skipped: a setup or a resolution is checked without importing numpy (the
+    command line's Table 2 runs without it)."""
+    return sys.modules.get("numpy")
+
+
+def _array_like() -> Any:
+    """``numpy.typing.ArrayLike``, or None without numpy."""
+    if _numpy() is None:
+        return None
+    import numpy.typing as npt
+
+    return npt.ArrayLike
+
+
+def _array_like_members() -> set[Any]:
+    """The members of numpy's ArrayLike union (a Union holding all of them is array-like)."""
+    array_like = _array_like()
+    return set(typing.get_args(array_like)) if array_like is not None else set()
+
+
+def _is(value: Any, kinds: tuple[type, ...]) -> bool:
+    """isinstance, without narrowing ``value`` for the type checker (the kinds are built at
+    run time)."""
+    return isinstance(value, kinds)
+
+
+def _kinds(python: tuple[type, ...], *numpy_names: str) -> tuple[type, ...]:
+    """``python`` plus the numpy scalar types named, when numpy is loaded."""
+    np = _numpy()
+    return python + tuple(getattr(np, n) for n in numpy_names) if np is not None else python
 
 
 class _Mismatch(Exception):
@@ -64,15 +98,18 @@ def _describe(hint: Any) -> str:
         return "True or False"
     if hint is type(None):
         return "None"
-    if hint is npt.ArrayLike:
+    array_like = _array_like()
+    if array_like is not None and hint is array_like:
         return "numbers (a number, a sequence or a numpy array)"
     origin = typing.get_origin(hint)
     if origin in (typing.Union, types.UnionType):
         members = typing.get_args(hint)
-        if _ARRAY_LIKE <= set(members):
-            members = tuple(a for a in members if a not in _ARRAY_LIKE) + (npt.ArrayLike,)
+        known = _array_like_members()
+        if known and known <= set(members):
+            members = tuple(a for a in members if a not in known) + (array_like,)
         return " or ".join(_describe(a) for a in members)
-    if origin is np.ndarray:
+    np = _numpy()
+    if np is not None and origin is np.ndarray:
         return "a numpy array"
     if origin in (list, tuple, collections.abc.Sequence):
         args = typing.get_args(hint)
@@ -88,30 +125,33 @@ def _convert(value: Any, hint: Any) -> Any:
     """``value`` as ``hint`` says (numpy scalars as Python numbers), or :class:`_Mismatch`."""
     if hint is Any or isinstance(hint, TypeVar):
         return value
+    np = _numpy()
+    booleans = _kinds((bool,), "bool_")
     if hint is float:
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        if _is(value, booleans) or not _is(value, _kinds((int, float), "integer", "floating")):
             raise _Mismatch
         try:
             return float(value)
         except OverflowError:  # an int beyond the float range: infinite, refused by the range checks
             return float("inf") if value > 0 else float("-inf")
     if hint is int:
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        if _is(value, booleans) or not _is(value, _kinds((int,), "integer")):
             raise _Mismatch
         return int(value)
     if hint is bool:
-        if not isinstance(value, (bool, np.bool_)):
+        if not _is(value, booleans):
             raise _Mismatch
         return bool(value)
     if hint is complex:
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, complex, np.number)):
+        if _is(value, booleans) or not _is(value, _kinds((int, float, complex), "number")):
             raise _Mismatch
         return complex(value)
     if hint is type(None):
         if value is not None:
             raise _Mismatch
         return None
-    if hint is npt.ArrayLike:
+    array_like = _array_like()
+    if array_like is not None and hint is array_like:
         if value is None or isinstance(value, (str, bytes, collections.abc.Mapping, collections.abc.Set)):
             raise _Mismatch
         return value
@@ -127,8 +167,9 @@ def _convert(value: Any, hint: Any) -> Any:
         return value
     if origin in (typing.Union, types.UnionType):
         members = typing.get_args(hint)
-        if _ARRAY_LIKE <= set(members):  # Optional[ArrayLike] and the like, flattened
-            members = tuple(a for a in members if a not in _ARRAY_LIKE) + (npt.ArrayLike,)
+        known = _array_like_members()
+        if known and known <= set(members):  # Optional[ArrayLike] and the like, flattened
+            members = tuple(a for a in members if a not in known) + (array_like,)
         wrong_length = False
         for arg in members:
             try:
@@ -136,7 +177,7 @@ def _convert(value: Any, hint: Any) -> Any:
             except _Mismatch as e:
                 wrong_length = wrong_length or e.wrong_length
         raise _Mismatch(wrong_length)
-    if origin is np.ndarray:
+    if np is not None and origin is np.ndarray:
         if not isinstance(value, np.ndarray):
             raise _Mismatch
         return value
@@ -154,11 +195,13 @@ def _convert(value: Any, hint: Any) -> Any:
 
 
 def _convert_sequence(value: Any, origin: Any, args: tuple[Any, ...]) -> Any:
-    if isinstance(value, (str, bytes, collections.abc.Mapping)) or not isinstance(
-        value, (collections.abc.Sequence, np.ndarray)
+    np = _numpy()
+    arrays = (np.ndarray,) if np is not None else ()
+    if isinstance(value, (str, bytes, collections.abc.Mapping)) or not _is(
+        value, (collections.abc.Sequence, *arrays)
     ):
         raise _Mismatch
-    if isinstance(value, np.ndarray) or not args:
+    if _is(value, arrays) or not args:
         return value  # numbers (checked by the function), or no item type to check
     if origin is tuple and args[-1] is not Ellipsis:
         if len(value) != len(args):
@@ -193,6 +236,8 @@ def real_array(name: str, value: Any) -> npt.NDArray[np.float64]:
     array holds is checked here, where the function makes its array, so that numpy's
     conversion errors (which do not name the argument) never reach the caller.
     """
+    import numpy as np
+
     try:
         raw = np.asarray(value)
     except ValueError:  # "inhomogeneous shape": a ragged nesting of sequences
@@ -214,7 +259,12 @@ def _hints(owner: Any, annotations: dict[str, Any]) -> dict[str, Any]:
     """Each annotation evaluated in its module (one that cannot be, e.g. a name imported for
     type checking only, is left unchecked)."""
     module = sys.modules.get(owner.__module__)
-    namespace = {**vars(typing), **(vars(module) if module else {}), "npt": npt, "np": np}
+    namespace = {**vars(typing), **(vars(module) if module else {})}
+    if _numpy() is not None:  # a module may name numpy only under TYPE_CHECKING
+        import numpy as np
+        import numpy.typing as npt
+
+        namespace.update(npt=npt, np=np)
     out = {}
     for name, text in annotations.items():
         if name == "return":

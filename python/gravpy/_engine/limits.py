@@ -10,7 +10,7 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import numbers
-from typing import TYPE_CHECKING, Iterator, Optional, Sized
+from typing import TYPE_CHECKING, Any, Iterable, Iterator, Optional, Sized
 
 from ..errors import OutOfRangeError, TooLargeError
 
@@ -34,6 +34,7 @@ __all__ = [
     "check_count",
     "check_harmonic",
     "check_threads",
+    "checked_harmonics",
     "sized_count",
 ]
 
@@ -155,3 +156,26 @@ def sized_count(values: object) -> int:
         return len(values) if isinstance(values, Sized) else 0
     except TypeError:  # a 0-d numpy array
         return 0
+
+
+def checked_harmonics(harmonics: Iterable[Any], angles: int, threads: Optional[int]) -> list[int]:
+    """``harmonics`` as a list of ints, each from 1 below the Nyquist harmonic of ``angles``,
+    and ``threads`` checked: what a sweep checks before it computes, with an error naming the
+    value."""
+    # Counted before the loop: a range(1, 10**7) is refused without iterating it.
+    check_count("harmonics", sized_count(harmonics), max_harmonic(angles),
+                f"harmonics stop below the Nyquist harmonic angles/2 = {angles // 2}")
+    out: list[int] = []
+    for n in harmonics:
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < int(n) < 2**31:
+            raise OutOfRangeError(
+                f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
+                f"{angles // 2} (half the angle samples)"
+            )
+        out.append(int(n))
+    check_threads(threads)
+    # The extension takes unsigned integers: catch negative values here, where they still
+    # give a ValueError naming the argument instead of an OverflowError.
+    for n in out:
+        check_harmonic("harmonic", n, angles)
+    return out

@@ -4,7 +4,6 @@ them by superposition (docs/design.md#configurations), and the detector response
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union
 
@@ -17,8 +16,7 @@ from .limits import (
     MAX_D0_COUNT,
     check_cost,
     check_count,
-    check_harmonic,
-    check_threads,
+    checked_harmonics,
     forced,
     max_harmonic,
     sized_count,
@@ -27,6 +25,7 @@ from .. import _gravpy
 from .caller_warnings import NumericalAccuracyWarning
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 from .precision_guard import check_precision
+from .progress_bar import distance_progress
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
 
@@ -342,33 +341,7 @@ def _local_sweep(
     names = list(configs) if configs is not None else setup.configuration_names()
     if isinstance(harmonics, int):  # numpy integers are ints by now (@checked)
         harmonics = [harmonics]
-    # Counted before the loop: a range(1, 10**7) is refused without iterating it.
-    check_count("harmonics", sized_count(harmonics), max_harmonic(resolution.angles),
-                f"harmonics stop below the Nyquist harmonic angles/2 = {resolution.angles // 2}")
-    harmonic_list: list[int] = []
-    for n in harmonics:
-        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < n < 2**31:
-            raise OutOfRangeError(
-                f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
-                f"{resolution.angles // 2} (half the angle samples)"
-            )
-        harmonic_list.append(int(n))
-    check_threads(threads)
-    # The extension takes unsigned integers: catch negative values here, where they still
-    # give a ValueError naming the argument instead of an OverflowError.
-    for n in harmonic_list:
-        check_harmonic("harmonic", n, resolution.angles)
-    callback = None
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=distances.size, desc="gravpy sweep", unit="d0", leave=False)
-
-        def callback(done: int, total: int) -> None:
-            assert bar is not None
-            bar.update(done - bar.n)
-
+    harmonic_list = checked_harmonics(harmonics, resolution.angles, threads)
     mode_name: Optional[str] = None
     samples: Optional[tuple[FloatArray, FloatArray]] = None
     if isinstance(mode, str):
@@ -382,7 +355,7 @@ def _local_sweep(
     # The error bar is the extension's (gravkernel::ErrorBar, docs/design.md "Error model");
     # the opt-in full estimate refines every axis itself, so it needs no embedded rules.
     bar_parts = "roundoff" if error_estimate else "full" if error_bar else None
-    try:
+    with distance_progress(progress, int(distances.size)) as callback:
         raw = _gravpy.sweep(
             setup.to_dict(),
             distances,
@@ -396,9 +369,6 @@ def _local_sweep(
             False,
             bar_parts,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     gamma_error: Optional[FloatArray] = raw.get("gamma_error")
     gamma_roundoff: Optional[FloatArray] = raw.get("gamma_roundoff")
     if error_estimate:

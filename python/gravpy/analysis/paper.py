@@ -11,8 +11,9 @@ import numpy.typing as npt
 
 from .. import _gravpy
 from .._engine.arguments import checked, real_array
-from .._engine.limits import check_harmonic
+from .._engine.limits import MAX_D0_COUNT, check_harmonic
 from .fits import FitMethod, fit_power_law
+from .table2_plain import PAPER_TABLE2, table2_rows
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup, paper_setup
 from .._engine.sweep import sweep
@@ -35,16 +36,6 @@ __all__ = [
 #: Distances of the Table 2 fit: 300 to 600 mm in 10 mm steps (the paper: "between 300 and
 #: 600 mm"; its exact grid is not given).
 TABLE2_DISTANCES: npt.NDArray[np.float64] = np.round(np.linspace(0.300, 0.600, 31), 12)
-
-#: The paper's Table 2 exponents a, by (configuration, harmonic); single-bar values apply to
-#: every single-bar configuration.
-PAPER_TABLE2: dict[tuple[str, int], float] = {
-    **{(c, 2): a for c, a in [("CCW-CW", 4.35), ("CW-CCW", 4.35), ("CCW-CCW", 4.65), ("CW-CW", 4.65)]},
-    **{(c, 4): a for c, a in [("CCW-CW", 5.83), ("CW-CCW", 5.83), ("CCW-CCW", 5.78), ("CW-CW", 5.78)]},
-    **{(c, 2): 4.35 for c in ["CCW-off", "CW-off", "off-CCW", "off-CW"]},
-    **{(c, 4): 5.83 for c in ["CCW-off", "CW-off", "off-CCW", "off-CW"]},
-}
-
 
 @dataclass(frozen=True)
 class Table2Row:
@@ -178,8 +169,21 @@ def table2(
         first; ``to_xarray()`` and ``to_dataframe()`` convert it as a whole.
     """
     distances = TABLE2_DISTANCES if d0 is None else real_array("d0", d0)
+    setup = setup if setup is not None else paper_setup()
+    resolution = resolution if resolution is not None else Resolution.default()
+    if isinstance(setup, Setup) and isinstance(resolution, Resolution) and distances.ndim == 1 \
+            and 0 < distances.size <= MAX_D0_COUNT:
+        # The extension's Table 2 (sweep, error bar, guard and fits in one call), which the
+        # command line also runs, so both give the same bits.
+        plain = table2_rows(setup, distances.tolist(), resolution, method, threads, force,
+                            configs=configs, harmonics=harmonics, progress=progress)
+        if plain is not None:
+            rows = [Table2Row(*row) for row in plain]
+            return Table2(rows, setup=setup, resolution=resolution,
+                          d0=np.ascontiguousarray(distances, dtype=np.float64), method=method)
+    # Anything else (a failing fit, wrong types, a count over the cap) words its error here.
     result = sweep(
-        setup if setup is not None else paper_setup(),
+        setup,
         distances,
         configs=configs,
         harmonics=harmonics,

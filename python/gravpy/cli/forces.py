@@ -6,17 +6,19 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-import numpy as np
+import math
 
 from .._engine.resolution import Resolution
 from .output import number
 from .values import AppendDistance
 from .._engine.limits import MAX_D0_COUNT
 from .._engine.setups import Setup
-from .._engine.sweep import sweep
-from ..analysis.paper import PAPER_TABLE2, spectrum, table2
+from ..analysis.table2_plain import PAPER_TABLE2, table2_distances, table2_rows
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 from ..errors import OutOfRangeError
+
+# numpy, the sweep and the Table 2 API are imported by the commands that use them: `gravpy
+# table2` runs without them (gravpy.analysis.table2_plain), unless it needs the labelled result.
 
 __all__ = ["register"]
 
@@ -48,35 +50,47 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
 def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if not 3 <= args.d0_count <= MAX_D0_COUNT:
         raise OutOfRangeError(f"--d0-count = {args.d0_count} is not allowed: it must be from 3 to {MAX_D0_COUNT}")
-    if not (np.isfinite(args.d0_min) and np.isfinite(args.d0_max) and 0 < args.d0_min < args.d0_max):
+    if not (math.isfinite(args.d0_min) and math.isfinite(args.d0_max) and 0 < args.d0_min < args.d0_max):
         raise OutOfRangeError(
             f"--d0-min {args.d0_min} and --d0-max {args.d0_max} are not allowed: they must be "
             "finite with 0 < d0-min < d0-max (m)"
         )
-    d0 = np.round(np.linspace(args.d0_min, args.d0_max, args.d0_count), 12)
-    rows = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads, progress=progress)
-    args.labelled_result = rows  # --out FILE.nc
+    d0 = table2_distances(args.d0_min, args.d0_max, args.d0_count)
+    netcdf = (getattr(args, "out", None) or "").lower().endswith(NETCDF_FORMATS)
+    rows = None
+    if not (progress or netcdf):
+        # Without numpy: the same rows, warnings and errors as gravpy.table2.
+        rows = table2_rows(setup, d0, res, args.method, args.threads, args.force)
+    if rows is None:  # a progress bar, --out FILE.nc (the labelled result), or a failed fit
+        from ..analysis.paper import table2
+
+        table = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads,
+                       progress=progress)
+        args.labelled_result = table  # --out FILE.nc
+        rows = [(r.config, r.harmonic, r.exponent, r.gamma, r.r2) for r in table]
     out = {
         "method": args.method,
-        "d0": d0.tolist(),
+        "d0": d0,
         "rows": [
-            {"config": r.config, "harmonic": r.harmonic, "exponent": r.exponent, "gamma": r.gamma, "r2": r.r2}
-            for r in rows
+            {"config": config, "harmonic": n, "exponent": a, "gamma": g, "r2": r2}
+            for config, n, a, g, r2 in rows
         ],
     }
     if not args.json:
         print(f"Power law |Gamma| = gamma / d0^a, d0 = {d0[0]*1e3:.0f}..{d0[-1]*1e3:.0f} mm "
-              f"({d0.size} values), {args.method} fit, {res.model} model")
+              f"({len(d0)} values), {args.method} fit, {res.model} model")
         print(f"{'config':<9} {'n':>2} {'a':>7} {'paper a':>8} {'gamma (kg m^(a-2))':>19} {'R^2 (%)':>9}")
-        for r in rows:
-            paper = PAPER_TABLE2.get((r.config, r.harmonic))
+        for config, n, a, g, r2 in rows:
+            paper = PAPER_TABLE2.get((config, n))
             paper_s = f"{paper:8.2f}" if paper is not None else f"{'-':>8}"
-            print(f"{r.config:<9} {r.harmonic:>2} {r.exponent:7.3f} {paper_s} {r.gamma:19.6e} {100*r.r2:9.3f}")
-        print(f"average R^2 = {100*np.mean([r.r2 for r in rows]):.3f} %")
+            print(f"{config:<9} {n:>2} {a:7.3f} {paper_s} {g:19.6e} {100*r2:9.3f}")
+        print(f"average R^2 = {100 * math.fsum(r[4] for r in rows) / len(rows):.3f} %")
     return out
 
 
 def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
+    from .._engine.sweep import sweep
+
     result = sweep(
         setup,
         args.d0,
@@ -111,6 +125,8 @@ def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress
 def _run_spectrum(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     if args.max_harmonic < 1:
         raise OutOfRangeError(f"--max-harmonic = {args.max_harmonic} is not allowed: it must be at least 1")
+    from ..analysis.paper import spectrum
+
     lines = spectrum(setup, args.d0, args.config, max_harmonic=args.max_harmonic, resolution=res, threads=args.threads)
     if not args.json:
         print(f"Modal force spectrum, {args.config}, d0 = {args.d0} m")

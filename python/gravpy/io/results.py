@@ -8,10 +8,9 @@ from __future__ import annotations
 import io
 import json
 import math
+import sys
 from pathlib import Path
 from typing import Any, Optional
-
-import numpy as np
 
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
@@ -75,9 +74,10 @@ def json_safe(value: Any) -> Any:
         return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [json_safe(v) for v in value]
-    if isinstance(value, np.ndarray):
+    np = sys.modules.get("numpy")  # without numpy loaded, no value is a numpy object
+    if np is not None and isinstance(value, np.ndarray):
         return json_safe(value.tolist())
-    if isinstance(value, np.generic):
+    if np is not None and isinstance(value, np.generic):
         return json_safe(value.item())
     if isinstance(value, complex):
         return {"re": json_safe(value.real), "im": json_safe(value.imag)}
