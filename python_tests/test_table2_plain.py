@@ -93,3 +93,27 @@ def test_far_field_noise_is_refused_as_by_the_sweep(capsys: pytest.CaptureFixtur
     status, text, _ = _cli("table2", "--d0-min", "5000", "--d0-max", "20000", "--d0-count", "4",
                            "--force", "--json")
     assert status == 0 and len(json.loads(text)["rows"]) == 16
+
+
+def test_values_without_a_bound_are_warned_about_as_by_the_sweep(
+        tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None:
+    """A point body beside the detector, nearer than half its node spacing at the nearest d0:
+    the command line's Table 2 warns with the sweep's words (no error bound there)."""
+    paper = gravpy.paper_setup()
+    body = gravpy.PointBody((0.0073, -0.0073), (0.0, 0.0), (0.0, 0.0), (0.5, 0.5), x=0.5)
+    setup = paper.replace(bars=(), bodies=(body,))  # no bar, which would hit the detector there
+    path = tmp_path / "setup.toml"
+    path.write_text(setup.to_toml(), encoding="utf-8")
+    options = ["--setup", str(path), "--model", "1d", "--detector-cells", "2", "--detector-order",
+               "3", "--d0-min", "0.0139", "--d0-max", "0.4", "--d0-count", "3", "--force"]
+    status, _, _ = _cli("table2", *options)
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert status == 0, lines
+    res = gravpy.Resolution.default().replace(model="1d", detector_length=gravpy.AxisRule(2, 3))
+    d0 = table2_distances(0.0139, 0.4, 3)
+    with warnings.catch_warnings(record=True) as swept:
+        warnings.simplefilter("always")
+        gravpy.sweep(setup, d0, harmonics=[2, 4], resolution=res, force=True)
+    messages = [str(w.message) for w in swept if issubclass(w.category, NumericalAccuracyWarning)]
+    assert any("no numerical error bound" in m for m in messages), messages
+    assert lines == [f"gravpy: warning: {m}" for m in messages]
