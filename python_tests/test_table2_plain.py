@@ -117,3 +117,29 @@ def test_values_without_a_bound_are_warned_about_as_by_the_sweep(
     messages = [str(w.message) for w in swept if issubclass(w.category, NumericalAccuracyWarning)]
     assert any("no numerical error bound" in m for m in messages), messages
     assert lines == [f"gravpy: warning: {m}" for m in messages]
+
+
+def test_a_failing_fit_is_worded_by_the_general_path_after_one_warning() -> None:
+    """n = 1 of symmetric bars is zero: forced past the guard, the power-law fit fails with the
+    general path's error, after the guard's warning given once."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with pytest.raises(gravpy.errors.OutOfRangeError, match="finite and > 0 for a power-law fit"):
+            gravpy.table2(harmonics=[1], force=True)
+    assert len([w for w in caught if issubclass(w.category, NumericalAccuracyWarning)]) == 1
+
+
+def test_the_checks_come_in_the_sweep_s_order() -> None:
+    """Work over the budget is refused before the threads or the harmonics are looked at, as
+    by gravpy.sweep."""
+    huge = gravpy.Resolution.default().replace(angles=2**16)
+    for call in (lambda: gravpy.table2(resolution=huge, threads=0),
+                 lambda: gravpy.sweep(d0=gravpy.TABLE2_DISTANCES, resolution=huge, threads=0)):
+        with pytest.raises(gravpy.errors.TooLargeError):
+            call()
+
+
+def test_a_distance_beyond_the_float_range_is_refused_by_name(capsys: pytest.CaptureFixture[str]) -> None:
+    status, _, _ = _cli("table2", "--d0-max", "1e300")
+    assert status == 2
+    assert capsys.readouterr().err.startswith("gravpy: error: d0 = inf is not allowed")

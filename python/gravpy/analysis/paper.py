@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _gravpy
+from .._engine.arrays import FloatArray
 from .._engine.arguments import checked, real_array
 from .._engine.limits import MAX_D0_COUNT, check_harmonic
 from .fits import FitMethod, fit_power_law
@@ -181,7 +182,16 @@ def table2(
             rows = [Table2Row(*row) for row in plain]
             return Table2(rows, setup=setup, resolution=resolution,
                           d0=np.ascontiguousarray(distances, dtype=np.float64), method=method)
-    # Anything else (a failing fit, wrong types, a count over the cap) words its error here.
+    return general_table2(setup, distances, resolution, configs, harmonics, method, threads,
+                          progress, force)
+
+
+def general_table2(setup: Setup, distances: FloatArray, resolution: Resolution,
+                   configs: Optional[Sequence[str]], harmonics: Sequence[int], method: FitMethod,
+                   threads: Optional[int], progress: bool, force: bool) -> Table2:
+    """:func:`table2` through a sweep and :func:`gravpy.fit_power_law` per row: where the
+    extension's Table 2 does not apply (a fit that fails, a count over the cap), this words
+    the error as the sweep and the fit do."""
     result = sweep(
         setup,
         distances,

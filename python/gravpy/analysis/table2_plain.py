@@ -9,6 +9,7 @@ same functions as those of :func:`gravpy.table2` (:mod:`gravpy._engine.limits`,
 
 from __future__ import annotations
 
+import math
 from typing import Optional, Sequence
 
 from .. import _gravpy
@@ -42,7 +43,10 @@ def table2_distances(d0_min: float, d0_max: float, count: int) -> list[float]:
     step = (d0_max - d0_min) / (count - 1)
     values = [d0_min + i * step for i in range(count)]
     values[-1] = d0_max
-    return [round(v * 1e12) / 1e12 for v in values]
+    # numpy.round scales, rounds and scales back: a value whose scaled form overflows stays
+    # infinite (and is then refused by name, as d0).
+    scaled = [v * 1e12 for v in values]
+    return [(round(s) if math.isfinite(s) else s) / 1e12 for s in scaled]
 
 
 def table2_rows(setup: Setup, d0: Sequence[float], resolution: Resolution, method: str,
@@ -54,14 +58,20 @@ def table2_rows(setup: Setup, d0: Sequence[float], resolution: Resolution, metho
     if isinstance(configs, str):  # one name, not its characters
         configs = [configs]
     names = list(configs) if configs is not None else setup.configuration_names()
-    harmonics = checked_harmonics(harmonics, resolution.angles, threads)
     forcing = force or forced()
-    if not forcing:
+    # In the sweep's order: the cost first, then the harmonics and threads.
+    if not force:
         check_cost(setup.rotor_count, resolution, len(d0))
+    harmonics = checked_harmonics(harmonics, resolution.angles, threads)
     d0 = [float(d) for d in d0]
     with distance_progress(progress, len(d0)) as callback:
+        # The extension's own budget stays on, as for gravpy.sweep (force lifts the Python
+        # layer's check above only).
         out = _gravpy.table2(setup.to_dict(), d0, resolution.to_dict(), names, harmonics, method,
-                             threads, callback, forcing)
+                             threads, callback, False)
+    if out["rows"] is None:
+        # A fit failed: the general path words it, after the same warnings (given once, there).
+        return None
 
     def place(flat: int) -> tuple[str, int, float]:
         k, d = divmod(flat, len(d0))

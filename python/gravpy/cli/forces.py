@@ -61,11 +61,17 @@ def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progres
     if not (progress or netcdf):
         # Without numpy: the same rows, warnings and errors as gravpy.table2.
         rows = table2_rows(setup, d0, res, args.method, args.threads, args.force)
-    if rows is None:  # a progress bar, --out FILE.nc (the labelled result), or a failed fit
-        from ..analysis.paper import table2
+    if rows is None:
+        import numpy as np
 
-        table = table2(setup, d0=d0, resolution=res, method=args.method, threads=args.threads,
-                       progress=progress)
+        from ..analysis.paper import general_table2, table2
+
+        if progress or netcdf:  # a progress bar, or the labelled result for --out FILE.nc
+            table = table2(setup, d0=d0, resolution=res, method=args.method,
+                           threads=args.threads, progress=progress)
+        else:  # a fit failed: the general path words the error
+            table = general_table2(setup, np.asarray(d0), res, None, (2, 4), args.method,
+                                   args.threads, False, args.force)
         args.labelled_result = table  # --out FILE.nc
         rows = [(r.config, r.harmonic, r.exponent, r.gamma, r.r2) for r in table]
     out = {

@@ -44,7 +44,8 @@ pub fn precision_verdict(
 ) -> Verdict {
     let flagged = |i: usize| {
         let e = error[i];
-        let relative = if e.is_infinite() || e <= 0.0 {
+        // No bound, no error, or no number (NaN): not judged here, as before.
+        let relative = if e.is_infinite() || e.is_nan() || e <= 0.0 {
             0.0
         } else {
             e / gamma_abs[i]
@@ -99,6 +100,9 @@ mod tests {
         let v = precision_verdict(&[1e-20], &[1e-19], &[1e-19], &[1.0]);
         assert_eq!(v.noise, None);
         assert!(v.warning.is_some());
+        // A NaN bar is not judged (and does not hide the others' warning).
+        let v = precision_verdict(&[1.0, 1.0], &[f64::NAN, 0.5], &[0.0, 0.0], &[1.0, 1.0]);
+        assert_eq!(v.warning.map(|w| w.index), Some(1));
         // All converged: nothing.
         assert_eq!(
             precision_verdict(&[1.0], &[1e-9], &[1e-12], &[1.0]),
