@@ -392,7 +392,7 @@ mod tests {
 
     fn bar_of(setup: Setup, res: Resolution, d0: &[f64], quadrature: bool) -> (ErrorBar, Vec<f64>) {
         let mode = Mode::Bending(setup.detector.mode().unwrap());
-        let names = crate::all_names(setup.rotor_count()).unwrap();
+        let names = crate::engine::all_names(setup.rotor_count()).unwrap();
         let grid = SweepGrid::new(&setup, &res, &names, &[2, 4], d0).unwrap();
         let engine = Engine::new(setup, res).unwrap();
         let never = AtomicBool::new(false);
