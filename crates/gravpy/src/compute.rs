@@ -17,14 +17,10 @@ use pyo3::types::PyDict;
 /// Returns a dict of arrays: `bar_coefficients` (distance, bar, n = 0..angles/2), and, with
 /// shape (configuration, harmonic, distance): `coefficient`, `gamma`, `velocity` (complex),
 /// `force_amplitude`, `force_phase`, `displacement_amplitude`, `power` (real); and
-/// `static_force` (configuration, distance): the n = 0 modal force of the turning bars, N;
-/// `sample_roundoff` (distance, bar): the round-off bound of one angular sample of each bar's
-/// modal force, N ([`Engine::sample_roundoff`]); `computed_angles` (bar): the angle samples
-/// computed per bar (the others repeat them by half-turn symmetry); `gamma_per_coefficient`:
-/// 2 / (G m*), the factor from a coefficient c_n to its Gamma (paper Eq. 2). With `error_bar`
-/// `"full"` (or `"roundoff"`: without the embedded-rule quadrature indicator), also the
-/// numerical error bar ([`gravkernel::ErrorBar`]), each (configuration, harmonic, distance):
-/// `gamma_error`, `gamma_roundoff`, `unresolved` (bool), `clearance` (m), and `spacing` (m).
+/// `static_force` (configuration, distance): the n = 0 modal force of the turning bars, N. With
+/// `error_bar` `"full"` (or `"roundoff"`: without the embedded-rule quadrature indicator), also
+/// the numerical error bar ([`gravkernel::ErrorBar`]) and its round-off part, each
+/// (configuration, harmonic, distance): `gamma_error`, `gamma_roundoff`.
 ///
 /// `mode` names the detector mode (`bending1` by default; `bending2`, `bending3`,
 /// `translation`, `rotation`), or `mode_samples = (x, U)` gives a sampled shape. For any mode
@@ -79,51 +75,18 @@ pub fn sweep<'py>(
     )?;
     let SweepRun {
         engine,
-        grid,
         sweep,
         responses,
-        roundoff,
         bar,
-        mode,
+        ..
     } = run;
     let out = grid_dict(py, &engine, &sweep, &responses)?;
     if let Some(bar) = bar {
         let shape = responses.shape;
-        out.set_item(
-            "gamma_error",
-            PyArray1::from_vec(py, bar.error).reshape(shape)?,
-        )?;
-        out.set_item(
-            "gamma_roundoff",
-            PyArray1::from_vec(py, bar.roundoff).reshape(shape)?,
-        )?;
-        out.set_item(
-            "harmonic_content",
-            PyArray1::from_vec(py, bar.content).reshape(shape)?,
-        )?;
-        out.set_item(
-            "unresolved",
-            PyArray1::from_vec(py, bar.unresolved).reshape(shape)?,
-        )?;
-        out.set_item(
-            "clearance",
-            PyArray1::from_vec(py, bar.clearance).reshape(shape)?,
-        )?;
-        out.set_item("spacing", bar.spacing)?;
+        let grid_array = |values: Vec<f64>| PyArray1::from_vec(py, values).reshape(shape);
+        out.set_item("gamma_error", grid_array(bar.error)?)?;
+        out.set_item("gamma_roundoff", grid_array(bar.roundoff)?)?;
     }
-    let rotors = engine.setup().rotor_count();
-    out.set_item(
-        "sample_roundoff",
-        PyArray1::from_vec(py, roundoff.concat()).reshape([grid.distances.len(), rotors])?,
-    )?;
-    out.set_item(
-        "computed_angles",
-        PyArray1::from_vec(py, engine.computed_angle_counts()),
-    )?;
-    out.set_item(
-        "gamma_per_coefficient",
-        gravkernel::engine::error_bar::gamma_per_coefficient(&engine, &mode),
-    )?;
     Ok(out)
 }
 
@@ -141,16 +104,14 @@ pub(crate) struct SweepRequest<'a> {
     pub quadrature: Option<bool>,
 }
 
-/// A sweep's results: the coefficients, the responses on the grid, the round-off scale and
-/// (when asked for) the error bar.
+/// A sweep's results: the coefficients, the responses on the grid and (when asked for) the
+/// error bar.
 pub(crate) struct SweepRun {
     pub engine: Engine,
     pub grid: SweepGrid,
     pub sweep: Sweep,
     pub responses: ResponseGrid,
-    pub roundoff: Vec<Vec<f64>>,
     pub bar: Option<gravkernel::ErrorBar>,
-    pub mode: Mode,
 }
 
 impl SweepRun {
@@ -193,16 +154,10 @@ impl SweepRun {
         // The responses first: an overflowing response is the error to report, before the
         // round-off scale of the same overflowing terms.
         let responses = grid.responses(&sweep, &mode).map_err(KernelError)?;
-        let roundoff = interruptible(py, |cancel| {
-            with_threads(threads, || engine.sample_roundoff(&grid.distances, cancel))
-                .and_then(|r| r)
-        })?;
         let bar = match quadrature {
             Some(quadrature) => Some(interruptible(py, |cancel| {
                 with_threads(threads, || {
-                    engine.error_bar(
-                        &grid, &sweep, &responses, &roundoff, &mode, quadrature, cancel,
-                    )
+                    engine.error_bar(&grid, &sweep, &responses, &mode, quadrature, cancel)
                 })
                 .and_then(|r| r)
             })?),
@@ -213,9 +168,7 @@ impl SweepRun {
             grid,
             sweep,
             responses,
-            roundoff,
             bar,
-            mode,
         })
     }
 }

@@ -39,3 +39,16 @@ pub fn field_points_from_py(points: &numpy::PyReadonlyArray2<'_, f64>) -> PyResu
         .map(|i| [p[[i, 0]], p[[i, 1]], p[[i, 2]]])
         .collect())
 }
+
+/// The power-law fit named `name`: "nonlinear" or "loglog".
+pub(crate) fn fit_method(name: &str) -> PyResult<gravkernel::FitMethod> {
+    match name {
+        "nonlinear" => Ok(gravkernel::FitMethod::Nonlinear),
+        "loglog" => Ok(gravkernel::FitMethod::LogLog),
+        other => Err(KernelError(gravkernel::Error::Invalid {
+            field: format!("method = {other:?}"),
+            reason: "use 'nonlinear' or 'loglog'".into(),
+        })
+        .into()),
+    }
+}

@@ -153,17 +153,7 @@ fn gravitational_wave_power(setup: &Bound<'_, PyAny>, bar: usize, omega: f64) ->
 /// The power-law fit y = gamma x^-a (`method` "nonlinear" or "loglog"): (gamma, a, R^2).
 #[pyfunction]
 fn fit_power_law(x: Vec<f64>, y: Vec<f64>, method: &str) -> PyResult<(f64, f64, f64)> {
-    let method = match method {
-        "nonlinear" => gravkernel::FitMethod::Nonlinear,
-        "loglog" => gravkernel::FitMethod::LogLog,
-        other => {
-            return Err(KernelError(gravkernel::Error::Invalid {
-                field: format!("method = {other:?}"),
-                reason: "use 'nonlinear' or 'loglog'".into(),
-            })
-            .into())
-        }
-    };
+    let method = convert::fit_method(method)?;
     let fit = gravkernel::fit_power_law(&x, &y, method).map_err(KernelError)?;
     Ok((fit.gamma, fit.exponent, fit.r2))
 }

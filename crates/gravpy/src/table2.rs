@@ -6,10 +6,10 @@
 //! (`precision_verdict`) about its arrays.
 
 use crate::compute::{mode_from_py, SweepRequest, SweepRun};
-use crate::convert::{resolution_from_py, setup_from_py};
+use crate::convert::{fit_method, resolution_from_py, setup_from_py};
 use crate::errors::KernelError;
 use gravkernel::engine::{precision_verdict as verdict_of, Flagged};
-use gravkernel::{fit_power_law, FitMethod};
+use gravkernel::fit_power_law;
 use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -79,17 +79,7 @@ pub fn table2<'py>(
     progress: Option<Bound<'py, PyAny>>,
     force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let method = match method {
-        "nonlinear" => FitMethod::Nonlinear,
-        "loglog" => FitMethod::LogLog,
-        other => {
-            return Err(KernelError(gravkernel::Error::Invalid {
-                field: format!("method = {other:?}"),
-                reason: "use 'nonlinear' or 'loglog'".into(),
-            })
-            .into())
-        }
-    };
+    let method = fit_method(method)?;
     let setup = setup_from_py(setup)?;
     let mode = mode_from_py(&setup, None, None)?;
     let resolution = resolution_from_py(resolution)?;

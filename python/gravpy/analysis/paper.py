@@ -172,8 +172,7 @@ def table2(
     distances = TABLE2_DISTANCES if d0 is None else real_array("d0", d0)
     setup = setup if setup is not None else paper_setup()
     resolution = resolution if resolution is not None else Resolution.default()
-    if isinstance(setup, Setup) and isinstance(resolution, Resolution) and distances.ndim == 1 \
-            and 0 < distances.size <= MAX_D0_COUNT:
+    if distances.ndim == 1 and 0 < distances.size <= MAX_D0_COUNT:  # else the sweep words it
         # The extension's Table 2 (sweep, error bar, guard and fits in one call), which the
         # command line also runs, so both give the same bits.
         plain = table2_rows(setup, distances.tolist(), resolution, method, threads, force,

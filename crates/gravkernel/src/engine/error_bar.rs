@@ -142,26 +142,25 @@ fn single_point_variants(res: &Resolution, coarse: &Resolution) -> Vec<Resolutio
 }
 
 impl Engine {
-    /// The error bar of `responses`, the responses of `sweep` on `grid` with `mode`;
-    /// `roundoff` is [`Engine::sample_roundoff`] over the grid's distances. With `quadrature`
+    /// The error bar of `responses`, the responses of `sweep` on `grid` with `mode` (its
+    /// round-off part from [`Engine::sample_roundoff`] over the grid's distances). With `quadrature`
     /// the embedded-rule indicator is included (two coarser sweeps, a few per cent of the
     /// cost); without it, only round-off and aliasing (for a caller that refines every axis
     /// itself).
     ///
     /// # Errors
     /// Those of the embedded sweeps, and [`crate::Error::Interrupted`] when `cancel` is set.
-    #[allow(clippy::too_many_arguments)] // what produced the responses, one to one
     pub fn error_bar(
         &self,
         grid: &SweepGrid,
         sweep: &Sweep,
         responses: &ResponseGrid,
-        roundoff: &[Vec<f64>],
         mode: &Mode,
         quadrature: bool,
         cancel: &AtomicBool,
     ) -> Result<ErrorBar> {
         let [nc, nh, nd] = responses.shape;
+        let roundoff = self.sample_roundoff(&grid.distances, cancel)?;
         let scale = gamma_per_coefficient(self, mode);
         let rotors = self.setup.rotor_count();
         let angles = self.resolution.angles;
@@ -398,11 +397,8 @@ mod tests {
         let never = AtomicBool::new(false);
         let sweep = engine.sweep(d0).unwrap();
         let responses = grid.responses(&sweep, &mode).unwrap();
-        let roundoff = engine.sample_roundoff(d0, &never).unwrap();
         let bar = engine
-            .error_bar(
-                &grid, &sweep, &responses, &roundoff, &mode, quadrature, &never,
-            )
+            .error_bar(&grid, &sweep, &responses, &mode, quadrature, &never)
             .unwrap();
         let gamma = responses.responses.iter().map(|r| r.gamma.norm()).collect();
         (bar, gamma)
