@@ -23,8 +23,47 @@ stage() {
 }
 trap 'printf "\n==> stopped in stage: %s\n" "$stage_name" >&2' ERR
 
+# Jobs that run beside the stages: `background NAME LOG COMMAND...` starts one, `await NAME`
+# prints its log and fails the run if it failed. The two cores are not both busy through every
+# stage (a crate's last codegen unit, a linker, a single-threaded Python step), and a job beside
+# it fills the idle one. A run that ends early (a failed stage, Ctrl-C) stops their whole
+# process trees: a job started with `&` ignores the terminal's SIGINT.
+declare -A background_pid=() background_log=()
+background() {
+  local name="$1" log="$2"
+  shift 2
+  "$@" > "$log" 2>&1 &
+  background_pid[$name]=$!
+  background_log[$name]="$log"
+}
+await() {
+  local status=0
+  wait "${background_pid[$1]}" || status=$?
+  unset "background_pid[$1]"
+  cat "${background_log[$1]}"
+  return "$status"
+}
+process_tree() {
+  local child
+  echo "$1"
+  for child in $(pgrep -P "$1" 2>/dev/null); do process_tree "$child"; done
+}
+stop_background() {
+  local pid tree=()
+  for pid in ${background_pid[@]+"${background_pid[@]}"}; do tree+=($(process_tree "$pid")); done
+  [ ${#tree[@]} -eq 0 ] || kill "${tree[@]}" 2>/dev/null || true
+}
+trap stop_background EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
 dist="target/dist-out"
 docs_out="target/docs-html"
+mkdir -p target
+
+# The distribution's build compiles every dependency a second time, in its own target directory
+# with its own profile and linker (scripts/build-dist.sh): it runs beside the Rust stages.
+background dist target/build-dist.log bash scripts/build-dist.sh "$dist"
 
 stage "cargo fmt --check"
 cargo fmt --all --check
@@ -44,13 +83,15 @@ cargo test --release --quiet -p gravkernel --no-default-features --lib
 stage "cargo doc (no warnings)"
 RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
 
+# `cargo test` built the examples with the workspace's features; `cargo run -p gravkernel` would
+# resolve gravkernel's alone and compile nalgebra and the engine again (about 50 s) to run them.
 stage "examples/embed_table2: gravkernel in a plain Rust binary"
-cargo run --quiet --release -p gravkernel --example embed_table2 > /dev/null
+target/release/examples/embed_table2 > /dev/null
 stage "examples/time_domain: rotors on speed profiles, checked against Sweep::response"
-cargo run --quiet --release -p gravkernel --example time_domain > /dev/null
+target/release/examples/time_domain > /dev/null
 
-stage "build the distribution: manylinux wheel and sdist, twine check, auditwheel (scripts/build-dist.sh)"
-bash scripts/build-dist.sh "$dist"
+stage "the distribution: manylinux wheel and sdist, twine check, auditwheel (scripts/build-dist.sh, beside the stages above)"
+await dist
 wheel="$(ls "$dist"/gravpy-*.whl)"
 
 stage "install the wheel with its test and docs requirements into $(command -v python3)"
@@ -60,37 +101,32 @@ python3 -m pip install --quiet --disable-pip-version-check --force-reinstall --n
 
 stage "the wheel in a fresh virtual environment: gravpy table2"
 rm -rf target/wheel-venv
-python3 -m venv target/wheel-venv
-target/wheel-venv/bin/python -m pip install --quiet --disable-pip-version-check "$wheel"
+# A venv without its own pip, filled by this pip (--python): ensurepip and compiling numpy's
+# bytecode took 20 of this stage's 32 s.
+python3 -m venv --without-pip target/wheel-venv
+python3 -m pip --python target/wheel-venv/bin/python install --quiet --disable-pip-version-check \
+  --no-compile "$wheel"
 (cd target && wheel-venv/bin/gravpy table2 --d0-count 7 | tail -n 3)
 
-# mypy and stubtest (one core, about 30 s) run beside the next two stages, which use one core
-# too; their output follows the site's, and a failure stops the run there.
-typecheck_log="target/typecheck.log"
-(python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy) > "$typecheck_log" 2>&1 &
-typecheck_pid=$!
-# Not left running if a stage fails or the run is interrupted meanwhile (the subshell and
-# the mypy it runs).
-trap 'pkill -P "$typecheck_pid" 2>/dev/null; kill "$typecheck_pid" 2>/dev/null || true' EXIT
-
-stage "generated docs up to date, and the tutorial runs (mypy --strict and stubtest beside it)"
-python3 scripts/gen_docs.py --check
-tutorial_out="$(mktemp -d)"
-python3 docs/tutorial.py --out "$tutorial_out" > "$tutorial_out/log" || { cat "$tutorial_out/log"; exit 1; }
-tail -n 1 "$tutorial_out/log"
+# Three single-threaded checks, two of them beside the site's build: mypy and stubtest (about
+# 30 s), the tutorial (about 20 s) and sphinx (30-50 s).
+background typecheck target/typecheck.log bash -c 'python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy'
+tutorial_out="target/tutorial-output"
 rm -rf "$tutorial_out"
+background tutorial target/tutorial.log python3 docs/tutorial.py --out "$tutorial_out"
 
-stage "documentation site: sphinx-build -W (API reference, guide, design, gallery drawn now)"
+stage "generated docs up to date; the site: sphinx-build -W (API reference, guide, design, gallery drawn now)"
+python3 scripts/gen_docs.py --check
 rm -rf "$docs_out"  # a fresh build: an incremental one would not repeat the warnings of unchanged pages
 python3 -m sphinx -W -q -b html docs "$docs_out"
 echo "site in $docs_out/index.html"
 
-stage "mypy --strict and stubtest: their result"
-typecheck_status=0
-wait "$typecheck_pid" || typecheck_status=$?
-trap - EXIT
-cat "$typecheck_log"
-[ "$typecheck_status" -eq 0 ]
+stage "the tutorial runs (docs/tutorial.py)"
+await tutorial > /dev/null || { cat "${background_log[tutorial]}"; exit 1; }
+tail -n 1 "${background_log[tutorial]}"
+
+stage "mypy --strict and stubtest"
+await typecheck
 
 stage "pytest on up to 4 processes (last, so that its summary closes the run)"
 # The package lives in python/, not at the root, so this tests the installed wheel. Most tests
