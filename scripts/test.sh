@@ -108,9 +108,10 @@ python3 -m pip --python target/wheel-venv/bin/python install --quiet --disable-p
   --no-compile "$wheel"
 (cd target && wheel-venv/bin/gravpy table2 --d0-count 7 | tail -n 3)
 
-# Three single-threaded checks, two of them beside the site's build: mypy and stubtest (about
-# 30 s), the tutorial (about 20 s) and sphinx (30-50 s).
-background typecheck target/typecheck.log bash -c 'python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy'
+# Three single-threaded checks, two of them beside the site's build: mypy (about 30 s, 1 s with
+# its cache) then stubtest (about 30 s), the tutorial (about 20 s) and sphinx (30-50 s).
+background typecheck target/typecheck.log bash -c \
+  'python3 -m mypy && python3 -m mypy.stubtest gravpy._gravpy --mypy-config-file scripts/stubtest.ini'
 tutorial_out="target/tutorial-output"
 rm -rf "$tutorial_out"
 background tutorial target/tutorial.log python3 docs/tutorial.py --out "$tutorial_out"
