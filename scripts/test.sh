@@ -70,6 +70,8 @@ cargo fmt --all --check
 
 stage "cargo clippy -D warnings (every target: library, tests, examples, benchmarks)"
 cargo clippy --workspace --all-targets -- -D warnings
+# The extension alone builds gravkernel with fewer features (no `schema`) than the workspace.
+cargo clippy --quiet -p gravpy -- -D warnings
 
 stage "cargo test --release (physics at full size, the fuzz corpus replayed, doctests)"
 cargo test --workspace --release

@@ -140,7 +140,7 @@ pub use numerics::{
     PowerLawFit, Resolution, RotorSeries,
 };
 pub use parallel::with_threads;
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 pub use setup::setup_json_schema;
 pub use setup::{Setup, SetupSpec, G_CODATA_2018};
 /// The linear-algebra and complex-number crates of the public signatures (e.g.

@@ -30,13 +30,6 @@ fn parse_setup<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> 
     to_py(py, &spec)
 }
 
-/// The JSON schema of the setup file (generated from gravkernel's spec structs): every key's
-/// description, unit (`x-unit`), default and allowed range.
-#[pyfunction]
-fn setup_schema() -> String {
-    gravkernel::setup::setup_json_schema()
-}
-
 /// Validates a setup dict; raises `ValueError` naming the field.
 #[pyfunction]
 fn validate_setup(setup: &Bound<'_, PyAny>) -> PyResult<()> {
@@ -174,7 +167,6 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(parse_setup, m)?)?;
     m.add_function(wrap_pyfunction!(validate_setup, m)?)?;
-    m.add_function(wrap_pyfunction!(setup_schema, m)?)?;
     m.add_function(wrap_pyfunction!(setup_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(check_distance, m)?)?;
     m.add_function(wrap_pyfunction!(min_distances, m)?)?;

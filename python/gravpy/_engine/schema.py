@@ -1,13 +1,15 @@
 """The setup-file schema as tables: every key, its unit, its meaning and its allowed range.
 
-The one source is gravkernel: its spec structs (``crates/gravkernel/src/setup/spec.rs``) define and
-validate the setup file, and the JSON schema generated from them
-(:func:`gravpy._gravpy.setup_schema`, schemars) carries their doc comments as descriptions, the
-unit of every key (``x-unit``) and the ranges validation checks. This module reads that schema
-into :data:`TABLES`, one :class:`Table` per table of a file (the ``[[bodies]]`` table split by
-its ``kind``), with the keys in the order of the dataclasses of :mod:`gravpy._engine.setups`,
-which mirror the spec one to one and give the optional keys their defaults. Generated from it,
-so none of them can drift from the code:
+The one source is gravkernel: its spec structs (``crates/gravkernel/src/setup/spec.rs``) define
+and validate the setup file, and the JSON schema generated from them (``setup_json_schema``,
+with schemars) carries their doc comments as descriptions, the unit of every key (``x-unit``)
+and the ranges validation checks. The package ships that schema as
+``python/gravpy/setup_schema.json``, which ``tests/setup_schema_file.rs`` keeps byte for byte
+equal to gravkernel's output (so the extension carries no schema generator: 64 kB of the
+compressed wheel). This module reads it into :data:`TABLES`, one :class:`Table` per table of a
+file (the ``[[bodies]]`` table split by its ``kind``), with the keys in the order of the
+dataclasses of :mod:`gravpy._engine.setups`, which mirror the spec one to one and give the
+optional keys their defaults. Generated from it, so none of them can drift from the code:
 
 - ``gravpy setup --dump``: a commented TOML template (:func:`gravpy.io.setup_template`);
 - ``docs/setup-file.md``: the setup-file reference (``scripts/gen_docs.py``);
@@ -20,15 +22,16 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass
+from importlib import resources
 from typing import Any, Optional
 
-from .. import _gravpy
 from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup
 
 __all__ = ["Field", "Table", "TABLES", "SCHEMA", "table", "table_fields"]
 
 #: The setup file's JSON schema (draft 2020-12), as gravkernel generates it.
-SCHEMA: dict[str, Any] = json.loads(_gravpy.setup_schema())
+SCHEMA: dict[str, Any] = json.loads(
+    resources.files("gravpy").joinpath("setup_schema.json").read_text(encoding="utf-8"))
 
 
 @dataclass(frozen=True)

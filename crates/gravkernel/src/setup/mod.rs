@@ -5,7 +5,7 @@
 
 pub mod conversion;
 pub mod experiment;
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 pub mod schema;
 pub mod spec;
 #[cfg(feature = "serde")]
@@ -13,7 +13,7 @@ pub mod toml_file;
 pub mod validation;
 
 pub use experiment::{Setup, G_CODATA_2018};
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 pub use schema::setup_json_schema;
 pub use spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec};
 

@@ -6,9 +6,9 @@
 //! back to a default. [`super::conversion`] turns a spec into a [`super::Setup`] and back, and
 //! [`super::toml_file`] reads and writes it as TOML.
 
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 use super::experiment::G_CODATA_2018;
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 use schemars::JsonSchema;
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
@@ -16,45 +16,46 @@ use serde::{Deserialize, Serialize};
 /// The detector: a free-free Euler-Bernoulli beam along x (from x = 0 to its length), bending
 /// along y (its width), z up. Give `bending_stiffness` or `youngs_modulus`, not both.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(Serialize, Deserialize, JsonSchema))]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "serde", schemars(extend("x-table" = "[detector]")))]
+#[cfg_attr(feature = "schema", schemars(extend("x-table" = "[detector]")))]
 pub struct DetectorSpec {
     /// size along x, the beam axis
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub length: f64,
     /// size along y, the bending direction
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub width: f64,
     /// size along z
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub height: f64,
     /// mass of the beam
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0)))]
     pub mass: f64,
     /// E I_z of bending along y
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "Pa m^4", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa m^4", "exclusiveMinimum" = 0)))]
     pub bending_stiffness: Option<f64>,
     /// Young's modulus E, instead of bending_stiffness (I_z = height width^3 / 12)
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0)))]
     pub youngs_modulus: Option<f64>,
     /// Q of the first bending mode
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "exclusiveMinimum" = 0)))]
     pub quality_factor: f64,
     /// measured first bending resonance f0 (default: from the stiffness)
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "Hz", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Hz", "exclusiveMinimum" = 0)))]
     pub resonance_frequency: Option<f64>,
 }
 
@@ -62,41 +63,42 @@ pub struct DetectorSpec {
 /// axis through its centre. Its angle counts counter-clockwise from +x; at 90 deg it points at
 /// the detector.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(Serialize, Deserialize, JsonSchema))]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "serde", schemars(extend("x-table" = "[[bars]]")))]
+#[cfg_attr(feature = "schema", schemars(extend("x-table" = "[[bars]]")))]
 pub struct BarSpec {
     /// size along the bar's own axis
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub length: f64,
     /// size across the bar, horizontal
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub width: f64,
     /// size along z
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub height: f64,
     /// mass of the bar
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0)))]
     pub mass: f64,
     /// rotation centre along the detector axis (the detector spans 0..length)
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub x: f64,
     /// height of the rotation centre above the detector's mid-plane
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub z: f64,
     /// offset added to the bar's angle (the paper's bar angle difference)
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "deg")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "deg")))]
     pub phase_offset_deg: f64,
     /// centre-of-mass offset from the rotation axis along the bar (breaks the half-turn
     /// symmetry)
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "default" = 0.0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "default" = 0.0)))]
     pub eccentricity_x: f64,
     /// centre-of-mass offset from the rotation axis across the bar
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "default" = 0.0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "default" = 0.0)))]
     pub eccentricity_y: f64,
 }
 
@@ -108,23 +110,24 @@ pub(super) fn is_zero(v: &f64) -> bool {
 
 /// A hole through the preceding cylinder, parallel to its axis.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(Serialize, Deserialize, JsonSchema))]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "serde", schemars(extend("x-table" = "[[bodies.holes]]")))]
+#[cfg_attr(feature = "schema", schemars(extend("x-table" = "[[bodies.holes]]")))]
 pub struct HoleSpec {
     /// hole radius
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
     pub radius: f64,
     /// distance of the hole's axis from the disc's axis
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub distance: f64,
     /// angle of the hole in the disc's frame, counter-clockwise from its x axis
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "deg")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "deg")))]
     pub angle_deg: f64,
     /// density of what fills the hole (0: empty)
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "kg m^-3"), range(min = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "kg m^-3"), range(min = 0)))]
     pub fill_density: f64,
 }
 
@@ -135,9 +138,10 @@ pub struct HoleSpec {
 /// Each key that applies to one kind only lists it in `x-kinds`; `x-required-for` names the
 /// kinds that need it.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(Serialize, Deserialize, JsonSchema))]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "serde", schemars(extend(
+#[cfg_attr(feature = "schema", schemars(extend(
     "x-table" = "[[bodies]]",
     "x-kind-summaries" = {
         "cylinder": "A general rotor after the bars: a homogeneous disc or annulus turning about its own vertical axis, with optional holes (a Newtonian calibrator's rotor).",
@@ -146,29 +150,29 @@ pub struct HoleSpec {
 )))]
 pub struct BodySpec {
     /// the kind of body: "cylinder" or "points"
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-", "enum" = ["cylinder", "points"])))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "enum" = ["cylinder", "points"])))]
     pub kind: String,
     /// rotation axis along the detector axis
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub x: f64,
     /// offset of the rotation axis from d0 along y
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub y: f64,
     /// height of the body's middle (a point body's frame origin) above the detector's mid-plane
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
     pub z: f64,
     /// offset added to its angle
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "deg")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "deg")))]
     pub phase_offset_deg: f64,
     /// outer radius
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend(
+    #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "m",
         "exclusiveMinimum" = 0,
         "x-kinds" = ["cylinder"],
@@ -180,14 +184,14 @@ pub struct BodySpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "x-kinds" = ["cylinder"]), range(min = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["cylinder"]), range(min = 0)))]
     pub inner_radius: Option<f64>,
     /// size along z
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend(
+    #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "m",
         "exclusiveMinimum" = 0,
         "x-kinds" = ["cylinder"],
@@ -199,7 +203,7 @@ pub struct BodySpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend(
+    #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "kg m^-3",
         "exclusiveMinimum" = 0,
         "x-kinds" = ["cylinder"],
@@ -211,35 +215,35 @@ pub struct BodySpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-", "x-kinds" = ["cylinder"])))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "x-kinds" = ["cylinder"])))]
     pub holes: Vec<HoleSpec>,
     /// x of each point in the body's frame, origin on its axis
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
     pub x_points: Vec<f64>,
     /// y of each point in the body's frame
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
     pub y_points: Vec<f64>,
     /// z of each point in the body's frame
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["points"], "x-required-for" = ["points"])))]
     pub z_points: Vec<f64>,
     /// mass of each point
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(
+    #[cfg_attr(feature = "schema", schemars(
         extend(
             "x-unit" = "kg",
             "x-kinds" = ["points"],
@@ -252,16 +256,17 @@ pub struct BodySpec {
 
 /// A whole setup file: the keys before the first table, then the tables.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(Serialize, Deserialize, JsonSchema))]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "serde", schemars(title = "gravpy setup file", extend("x-table" = "")))]
+#[cfg_attr(feature = "schema", schemars(title = "gravpy setup file", extend("x-table" = "")))]
 pub struct SetupSpec {
     /// the gravitational constant G (default: CODATA 2018)
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend(
+    #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "m^3 kg^-1 s^-2",
         "exclusiveMinimum" = 0,
         "default" = G_CODATA_2018
@@ -270,7 +275,7 @@ pub struct SetupSpec {
     /// angle about z from the detector axis to the line through the rotation centres; the
     /// transmitter turns about (L/2, d0)
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
-    #[cfg_attr(feature = "serde", schemars(extend(
+    #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "deg",
         "exclusiveMinimum" = -45,
         "exclusiveMaximum" = 45,
@@ -278,17 +283,17 @@ pub struct SetupSpec {
     )))]
     pub misalignment_deg: f64,
     /// the detector beam: the `[detector]` table
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub detector: DetectorSpec,
     /// the transmitter bars, bar 1 first: `[[bars]]` tables
     #[cfg_attr(feature = "serde", serde(default))]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub bars: Vec<BarSpec>,
     /// general rotors after the bars: `[[bodies]]` tables
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
-    #[cfg_attr(feature = "serde", schemars(extend("x-unit" = "-")))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub bodies: Vec<BodySpec>,
 }

@@ -92,7 +92,7 @@ mod setup_file {
     }
 }
 
-#[cfg(feature = "serde")]
+#[cfg(feature = "schema")]
 mod schema {
     use crate::setup::*;
     use serde_json::Value;
