@@ -26,13 +26,17 @@ trap 'printf "\n==> stopped in stage: %s\n" "$stage_name" >&2' ERR
 # Jobs that run beside the stages: `background NAME LOG COMMAND...` starts one, `await NAME`
 # prints its log and fails the run if it failed. The two cores are not both busy through every
 # stage (a crate's last codegen unit, a linker, a single-threaded Python step), and a job beside
-# it fills the idle one. A run that ends early (a failed stage, Ctrl-C) stops their whole
-# process trees: a job started with `&` ignores the terminal's SIGINT.
+# it fills the idle one. Each job is a process group of its own (`set -m`), which a run that
+# ends early (a failed stage, Ctrl-C) stops whole: a job started with `&` ignores the terminal's
+# SIGINT, and cargo starts new compilers faster than a walk of its process tree could catch
+# them. Its stdin is /dev/null, so that it never stops to read the terminal.
 declare -A background_pid=() background_log=()
 background() {
   local name="$1" log="$2"
   shift 2
-  "$@" > "$log" 2>&1 &
+  set -m
+  "$@" > "$log" 2>&1 < /dev/null &
+  set +m
   background_pid[$name]=$!
   background_log[$name]="$log"
 }
@@ -43,15 +47,14 @@ await() {
   cat "${background_log[$1]}"
   return "$status"
 }
-process_tree() {
-  local child
-  echo "$1"
-  for child in $(pgrep -P "$1" 2>/dev/null); do process_tree "$child"; done
-}
 stop_background() {
-  local pid tree=()
-  for pid in ${background_pid[@]+"${background_pid[@]}"}; do tree+=($(process_tree "$pid")); done
-  [ ${#tree[@]} -eq 0 ] || kill "${tree[@]}" 2>/dev/null || true
+  local pid
+  for pid in ${background_pid[@]+"${background_pid[@]}"}; do
+    # Only a job that has not ended: the number of one that has may name another process now.
+    if [ "$(ps -o ppid= -p "$pid" 2>/dev/null | tr -d ' ')" = "$$" ]; then
+      kill -TERM -- "-$pid" 2>/dev/null || true
+    fi
+  done
 }
 trap stop_background EXIT
 trap 'exit 130' INT
@@ -73,11 +76,13 @@ cargo clippy --workspace --all-targets -- -D warnings
 # The extension alone builds gravkernel with fewer features (no `schema`) than the workspace.
 cargo clippy --quiet -p gravpy -- -D warnings
 
-stage "cargo test --release (physics at full size, the fuzz corpus replayed, doctests)"
-cargo test --workspace --release
+# The release tests build with the test-release profile: release's optimisation, built in
+# parallel (Cargo.toml).
+stage "cargo test --profile test-release (physics at full size, the fuzz corpus replayed, doctests)"
+cargo test --workspace --profile test-release
 
 stage "gravkernel without its default features (no rayon, no serde): unit tests"
-cargo test --release --quiet -p gravkernel --no-default-features --lib
+cargo test --profile test-release --quiet -p gravkernel --no-default-features --lib
 
 # The benchmarks are not linked here: clippy --all-targets above type-checks them, and
 # linking them with LTO cost about 110 s of a first run for nothing the checks do not see.
@@ -85,12 +90,16 @@ cargo test --release --quiet -p gravkernel --no-default-features --lib
 stage "cargo doc (no warnings)"
 RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
 
-# `cargo test` built the examples with the workspace's features; `cargo run -p gravkernel` would
-# resolve gravkernel's alone and compile nalgebra and the engine again (about 50 s) to run them.
+# `cargo test` built the examples with the workspace's features (this build is a no-op after
+# it); `cargo run -p gravkernel` would resolve gravkernel's alone and compile nalgebra and the
+# engine again (about 50 s) to run them.
+cargo build --quiet --workspace --profile test-release --examples
+examples="$(cargo metadata --no-deps --format-version 1 |
+  python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')/test-release/examples"
 stage "examples/embed_table2: gravkernel in a plain Rust binary"
-target/release/examples/embed_table2 > /dev/null
+"$examples/embed_table2" > /dev/null
 stage "examples/time_domain: rotors on speed profiles, checked against Sweep::response"
-target/release/examples/time_domain > /dev/null
+"$examples/time_domain" > /dev/null
 
 stage "the distribution: manylinux wheel and sdist, twine check, auditwheel (scripts/build-dist.sh, beside the stages above)"
 await dist
@@ -103,11 +112,16 @@ python3 -m pip install --quiet --disable-pip-version-check --force-reinstall --n
 
 stage "the wheel in a fresh virtual environment: gravpy table2"
 rm -rf target/wheel-venv
-# A venv without its own pip, filled by this pip (--python): ensurepip and compiling numpy's
-# bytecode took 20 of this stage's 32 s.
-python3 -m venv --without-pip target/wheel-venv
-python3 -m pip --python target/wheel-venv/bin/python install --quiet --disable-pip-version-check \
-  --no-compile "$wheel"
+# A venv without its own pip, filled by this pip (--python, pip >= 22.3): ensurepip and
+# compiling numpy's bytecode took 20 of this stage's 32 s. An older pip fills a venv with its own.
+if python3 -m pip --help | grep -q -- '--python <python>'; then
+  python3 -m venv --without-pip target/wheel-venv
+  python3 -m pip --python target/wheel-venv/bin/python install --quiet --disable-pip-version-check \
+    --no-compile "$wheel"
+else
+  python3 -m venv target/wheel-venv
+  target/wheel-venv/bin/python -m pip install --quiet --disable-pip-version-check --no-compile "$wheel"
+fi
 (cd target && wheel-venv/bin/gravpy table2 --d0-count 7 | tail -n 3)
 
 # Three single-threaded checks, two of them beside the site's build: mypy (about 30 s, 1 s with
@@ -125,7 +139,7 @@ python3 -m sphinx -W -q -b html docs "$docs_out"
 echo "site in $docs_out/index.html"
 
 stage "the tutorial runs (docs/tutorial.py)"
-await tutorial > /dev/null || { cat "${background_log[tutorial]}"; exit 1; }
+await tutorial > /dev/null || { cat "${background_log[tutorial]}"; false; }
 tail -n 1 "${background_log[tutorial]}"
 
 stage "mypy --strict and stubtest"

@@ -18,7 +18,7 @@ fn schema_file() -> PathBuf {
 fn the_python_package_ships_the_schema_gravkernel_generates() {
     let generated = gravkernel::setup_json_schema() + "\n";
     let path = schema_file();
-    if std::env::var_os("GRAVPY_WRITE_SETUP_SCHEMA").is_some() {
+    if std::env::var("GRAVPY_WRITE_SETUP_SCHEMA").as_deref() == Ok("1") {
         std::fs::write(&path, &generated).expect("python/gravpy/setup_schema.json is writable");
         return;
     }

@@ -22,7 +22,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass
-from importlib import resources
+from pathlib import Path
 from typing import Any, Optional
 
 from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup
@@ -30,8 +30,10 @@ from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup
 __all__ = ["Field", "Table", "TABLES", "SCHEMA", "table", "table_fields"]
 
 #: The setup file's JSON schema (draft 2020-12), as gravkernel generates it.
+# Beside the package's modules (a package with an extension module is never imported from a zip,
+# and importlib.resources would import some 30 modules more).
 SCHEMA: dict[str, Any] = json.loads(
-    resources.files("gravpy").joinpath("setup_schema.json").read_text(encoding="utf-8"))
+    (Path(__file__).resolve().parent.parent / "setup_schema.json").read_text(encoding="utf-8"))
 
 
 @dataclass(frozen=True)
