@@ -29,9 +29,10 @@ from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup
 
 __all__ = ["Field", "Table", "TABLES", "SCHEMA", "table", "table_fields"]
 
+# Read beside the package's modules: a package with an extension module is never imported from
+# a zip, and importlib.resources would import some 30 modules more.
+
 #: The setup file's JSON schema (draft 2020-12), as gravkernel generates it.
-# Beside the package's modules (a package with an extension module is never imported from a zip,
-# and importlib.resources would import some 30 modules more).
 SCHEMA: dict[str, Any] = json.loads(
     (Path(__file__).resolve().parent.parent / "setup_schema.json").read_text(encoding="utf-8"))
 
