@@ -1,7 +1,14 @@
 """What the default numerical error bar costs, and how honest it is.
 
-    python benches/error_bar.py            # cost on the Table 2 sweep, honesty over 6 seeds
-    python benches/error_bar.py --quick    # one seed
+    python benches/error_bar.py                  # cost, the contract over 60 setups, honesty
+    python benches/error_bar.py --quick          # fewer repeats, one seed
+    python benches/error_bar.py --contract-only --setups 60 --seed 23
+
+The contract (issue 23, docs/design.md#error-model): random setups (one or two bars, point
+clouds, cylinders with holes, gaps to contact from 2 mm to 5 m, every configuration, n = 1..8)
+at the default resolution, against references with exact prism bars and refined rules
+(``python_tests/_error_bar_study.py``): the coverage per regime, the median bar/error and the
+share of bars over 1000 times the error.
 
 Cost: the 31-distance Table 2 sweep at the default resolution (3D and 1D detector models), one
 thread, CPU time, with and without the bar (interleaved; the round-off scale inside the extension is not switched off by
@@ -62,13 +69,33 @@ def honesty(seeds: list[int], cases: int) -> None:
               f"{np.median(ratios[finite & np.isfinite(ratios)]):.1f}")
 
 
+def contract(setups: int, seed: int) -> None:
+    """Print the coverage per regime and the tightness of the default bar over random setups."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python_tests"))
+    from _error_bar_study import format_summary, study, summarise
+
+    t = time.perf_counter()
+    entries = study(setups, seed)
+    print(f"error bar contract: {setups} random setups (seed {seed}), {entries.error.size} "
+          f"entries, {time.perf_counter() - t:.0f} s")
+    print(format_summary(summarise(entries)))
+
+
 def main() -> None:
-    """Run the cost and honesty measurements."""
+    """Run the cost, contract and honesty measurements."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="one seed, fewer repeats")
+    p.add_argument("--contract-only", action="store_true", help="only the contract's table")
+    p.add_argument("--setups", type=int, default=60, help="random setups of the contract")
+    p.add_argument("--seed", type=int, default=23, help="seed of the contract's setups")
     args = p.parse_args()
-    cost(3 if args.quick else 7)
-    honesty([20261216] if args.quick else [20261216, 1, 2, 3, 4, 5], 96)
+    if args.setups < 1:
+        p.error("--setups must be at least 1")
+    if not args.contract_only:
+        cost(3 if args.quick else 7)
+    contract(args.setups, args.seed)
+    if not args.contract_only:
+        honesty([20261216] if args.quick else [20261216, 1, 2, 3, 4, 5], 96)
 
 
 if __name__ == "__main__":

@@ -153,9 +153,12 @@ def convergence_study(
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
 
-    def gamma(r: Resolution) -> np.ndarray:
+    def gamma(r: Resolution, error_bar: bool = False) -> np.ndarray:
+        # Only the resolution under study speaks through its error bar and guard: a variant is
+        # a comparison, and the coarsened one's own bar (percents) is not the user's.
         return np.asarray(
-            sweep(s, list(d0), configs=configs, harmonics=harmonics, resolution=r, threads=threads).gamma
+            sweep(s, list(d0), configs=configs, harmonics=harmonics, resolution=r, threads=threads,
+                  error_bar=error_bar).gamma
         )
 
     # Build (and so validate) every variant before computing anything.
@@ -168,7 +171,7 @@ def convergence_study(
     variants.append(("coarsened", coarse))
     if s.bars and res.bar_model == "points":
         variants.append(("prism", res.replace(bar_model="prism")))
-    base = gamma(res)
+    base = gamma(res, error_bar=True)
     driven = np.abs(base) > 0
     if not np.any(driven):
         raise InvalidValueError(

@@ -39,8 +39,11 @@ pub const QUADRATURE_SAFETY: f64 = 3.0;
 pub const ASYMPTOTIC: f64 = 1e-1;
 
 /// Largest convergence factor per halving the Richardson estimate believes: 2^(2p) of a
-/// composite Gauss rule of order 3.
-pub const MAX_RATE: f64 = 64.0;
+/// composite Gauss rule of order 6, the default's. A smaller cap made the bar of a converged
+/// far-field result up to 64 times the error; an accidental cancellation of one harmonic's
+/// difference, which the cap used to guard against, is met by the envelope over neighbouring
+/// harmonics instead.
+pub const MAX_RATE: f64 = 4096.0;
 
 /// Smallest convergence factor per halving of a far-off rule taken as converging: a midpoint
 /// rule's 4 and a margin.
@@ -175,9 +178,13 @@ impl Engine {
                     .collect()
             })
             .collect();
-        // Per (distance, rotor): round-off of any coefficient, aliasing per harmonic, and the
+        // A rotor computed over half a turn repeats its samples exactly, so its odd harmonics
+        // are exact zeros of the DFT: it adds nothing to an odd harmonic's bar (design.md,
+        // "Half-turn symmetry").
+        let odd_free: Vec<bool> = computed.iter().map(|&m| 2 * m == angles).collect();
+        // Per (distance, rotor, harmonic): round-off and aliasing; per (distance, rotor): the
         // largest harmonic n >= 1.
-        let mut per_round = vec![0.0; nd * rotors];
+        let mut per_round = vec![0.0; nd * rotors * nh];
         let mut per_alias = vec![0.0; nd * rotors * nh];
         let mut largest = vec![0.0; nd * rotors];
         for i in 0..nd {
@@ -188,10 +195,13 @@ impl Engine {
                     .collect();
                 let size: f64 = mags.iter().sum();
                 let fft = f64::EPSILON * (angles as f64).log2().max(1.0) * 2.0 * size;
-                per_round[i * rotors + k] =
-                    ROUNDOFF_COVERAGE * roundoff[i][k] / (computed[k] as f64).sqrt() + fft;
+                let round = ROUNDOFF_COVERAGE * roundoff[i][k] / (computed[k] as f64).sqrt() + fft;
                 largest[i * rotors + k] = mags.iter().skip(1).fold(0.0f64, |a, &b| a.max(b));
                 for (j, &n) in grid.harmonics.iter().enumerate() {
+                    if odd_free[k] && n % 2 == 1 {
+                        continue;
+                    }
+                    per_round[(i * rotors + k) * nh + j] = round;
                     per_alias[(i * rotors + k) * nh + j] = aliasing(&mags, n, angles);
                 }
             }
@@ -205,7 +215,7 @@ impl Engine {
                 for i in 0..nd {
                     let (mut r, mut a, mut top) = (0.0, 0.0, 0.0);
                     for k in 0..rotors {
-                        r += per_round[i * rotors + k] * t[k];
+                        r += per_round[(i * rotors + k) * nh + j] * t[k];
                         a += per_alias[(i * rotors + k) * nh + j] * t[k];
                         top += largest[i * rotors + k] * t[k];
                     }
@@ -216,17 +226,49 @@ impl Engine {
             }
         }
         if quadrature {
-            let gamma: Vec<_> = responses.responses.iter().map(|r| r.gamma).collect();
+            // The embedded rules run on the neighbours n - 2, n + 2 of every harmonic as well:
+            // one harmonic's difference can cancel by accident, while the quadrature error
+            // varies smoothly over the harmonics of one parity (a half-turn-symmetric rotor's
+            // odd ones stay exactly zero).
+            let wide = SweepGrid {
+                harmonics: neighbourhood(&grid.harmonics, super::sweep::max_harmonic(angles)),
+                ..grid.clone()
+            };
+            let full: Vec<_> = wide
+                .responses(sweep, mode)?
+                .responses
+                .iter()
+                .map(|r| r.gamma)
+                .collect();
             let coarse = spatially_coarsened(&self.resolution);
-            let level1 = self.embedded_gamma(grid, &coarse, mode, cancel)?;
-            let level2 = self.embedded_gamma(grid, &spatially_coarsened(&coarse), mode, cancel)?;
-            for (e, ((g, c1), c2)) in error.iter_mut().zip(gamma.iter().zip(&level1).zip(&level2)) {
-                *e += quadrature_estimate(g.norm(), (c1 - g).norm(), (c2 - c1).norm());
-            }
+            let level1 = self.embedded_gamma(&wide, &coarse, mode, cancel)?;
+            let level2 = self.embedded_gamma(&wide, &spatially_coarsened(&coarse), mode, cancel)?;
+            let mut estimate: Vec<f64> = full
+                .iter()
+                .zip(level1.iter().zip(&level2))
+                .map(|(g, (c1, c2))| {
+                    quadrature_estimate(g.norm(), (c1 - g).norm(), (c2 - c1).norm())
+                })
+                .collect();
             for variant in single_point_variants(&self.resolution, &coarse) {
-                let two = self.embedded_gamma(grid, &variant, mode, cancel)?;
-                for (e, (t, c1)) in error.iter_mut().zip(two.iter().zip(&level1)) {
+                let two = self.embedded_gamma(&wide, &variant, mode, cancel)?;
+                for (e, (t, c1)) in estimate.iter_mut().zip(two.iter().zip(&level1)) {
                     *e += QUADRATURE_SAFETY * MIDPOINT_FACTOR * (t - c1).norm();
+                }
+            }
+            let nw = wide.harmonics.len();
+            for c in 0..nc {
+                for (j, &n) in grid.harmonics.iter().enumerate() {
+                    for i in 0..nd {
+                        let envelope = wide
+                            .harmonics
+                            .iter()
+                            .enumerate()
+                            .filter(|&(_, &m)| m + 2 == n || m == n || m == n + 2)
+                            .map(|(w, _)| estimate[(c * nw + w) * nd + i])
+                            .fold(0.0f64, f64::max);
+                        error[at(c, j, i)] += envelope;
+                    }
                 }
             }
         }
@@ -328,6 +370,19 @@ fn detector_spacing(setup: &Setup, resolution: &Resolution) -> f64 {
     spacing
 }
 
+/// The harmonics `harmonics` and their neighbours of the same parity, n - 2 and n + 2, from 1
+/// to `max_n`, sorted and without repeats.
+fn neighbourhood(harmonics: &[usize], max_n: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = harmonics
+        .iter()
+        .flat_map(|&n| [n.saturating_sub(2), n, n + 2])
+        .filter(|&m| m >= 1 && m <= max_n)
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
 /// 2 / (G m*): Gamma = 2 c_n / (G m*) with the modal mass the responses use (paper Eq. 2):
 /// the beam's for the first bending mode, the projected mode's own for any other.
 pub fn gamma_per_coefficient(engine: &Engine, mode: &Mode) -> f64 {
@@ -341,26 +396,74 @@ pub fn gamma_per_coefficient(engine: &Engine, mode: &Mode) -> f64 {
 }
 
 /// |c_{N-n}| + |c_{N+n}| of one rotor, extrapolated from the tail of its harmonics `mags`
-/// (n = 0 ..= N/2): the last resolved harmonics h - 1, h - 2 (h = N/2) and the two below them
-/// give the decay per harmonic q (over two steps, as a half-turn-symmetric rotor has even
-/// harmonics only); |c_{N-n}| ~ |c_{h-1}| q^(N-n-(h-1)), and |c_{N+n}| is smaller still.
+/// (n = 0 ..= N/2, h = N/2) of the aliases' own parity: an odd harmonic of an even N aliases
+/// with odd ones only, which are small for a nearly half-turn-symmetric rotor (an eccentric
+/// bar) whose even tail is not. Three envelopes e_1, e_2, e_3, each the larger of two
+/// harmonics of that parity, at k_1 = k - 1, k_1 - 4, k_1 - 8 below the last one k <= h - 1.
+/// Fewer harmonics than that (N < 26): [`aliasing_short`].
+///
+/// Where the decay is steady or steepening (e_1/e_2 <= e_2/e_3: the geometric regime of a
+/// rotor well clear of the detector, |c_k| ~ q^k), |c_k| ~ e_1 q^(k - k_1) with
+/// q = (e_1/e_2)^(1/4). Where it is slowing (near contact, where |c_k| ~ k^-p e^(-k g/a) is
+/// still in its algebraic part), the geometric law would underestimate the tail: there
+/// |c_k| ~ e_1 (k_1/k)^p with the local log-log slope p of e_1 against e_2, which lies above
+/// every geometric law through the same two points (ln x <= x - 1).
 fn aliasing(mags: &[f64], n: usize, angles: usize) -> f64 {
     let h = angles / 2;
-    if h < 5 {
-        // Too few harmonics for a tail: the largest one bounds it.
+    let parity = (angles + n) % 2;
+    let last = if (h - 1) % 2 == parity { h - 1 } else { h - 2 };
+    if h < 13 || last < 11 {
+        return aliasing_short(mags, n, angles);
+    }
+    let pair = |k: usize| mags[k].max(mags[k - 2]);
+    let (e1, e2, e3) = (pair(last), pair(last - 4), pair(last - 8));
+    let k1 = last as f64 - 1.0;
+    tail_of(e1, e2, e3, k1, 4.0, n, angles)
+}
+
+/// The tail |c_{N-n}| + |c_{N+n}| from envelopes `e1`, `e2`, `e3` at `k1`, `k1 - step`,
+/// `k1 - 2 step`, times [`ALIASING_SAFETY`]: geometric where the decay is steady or
+/// steepening, algebraic where it slows (see [`aliasing`]).
+fn tail_of(e1: f64, e2: f64, e3: f64, k1: f64, step: f64, n: usize, angles: usize) -> f64 {
+    if e1 <= 0.0 {
+        return 0.0;
+    }
+    let images = [angles as f64 - n as f64, angles as f64 + n as f64];
+    let ratio = |a: f64, b: f64| if b > 0.0 { (a / b).min(1.0) } else { 1.0 };
+    let (r12, r23) = (ratio(e1, e2), ratio(e2, e3));
+    let tail: f64 = if r12 <= r23 {
+        let q = r12.powf(1.0 / step);
+        images.iter().map(|&k| e1 * q.powf(k - k1)).sum()
+    } else {
+        let p = (1.0 / r12).ln() / (k1 / (k1 - step)).ln();
+        images.iter().map(|&k| e1 * (k1 / k).powf(p)).sum()
+    };
+    if tail.is_finite() {
+        ALIASING_SAFETY * tail
+    } else {
+        2.0 * ALIASING_SAFETY * e1
+    }
+}
+
+/// [`aliasing`] of a short turn (h = N/2 < 13): envelopes of both parities together, pairs
+/// h - 1, h - 2; h - 3, h - 4; h - 5, h - 6 (a half-turn-symmetric rotor has even harmonics
+/// only); and below h = 7 the largest harmonic bounds the tail.
+fn aliasing_short(mags: &[f64], n: usize, angles: usize) -> f64 {
+    let h = angles / 2;
+    if h < 7 {
         let tail = mags.iter().skip(1).fold(0.0f64, |a, &b| a.max(b));
         return 2.0 * ALIASING_SAFETY * tail;
     }
-    let top = mags[h - 1].max(mags[h - 2]);
-    let below = mags[h - 3].max(mags[h - 4]);
-    let q = if below > 0.0 {
-        (top / below).sqrt()
-    } else {
-        1.0
-    };
-    let q = if q.is_nan() { 1.0 } else { q.clamp(0.0, 1.0) };
-    let steps = (angles as f64 - n as f64 - (h as f64 - 1.5)).max(0.0);
-    2.0 * ALIASING_SAFETY * top * q.powf(steps)
+    let pair = |k: usize| mags[k].max(mags[k - 1]);
+    tail_of(
+        pair(h - 1),
+        pair(h - 3),
+        pair(h - 5),
+        h as f64 - 1.5,
+        2.0,
+        n,
+        angles,
+    )
 }
 
 /// |Gamma - Gamma*| from the full rule and two embedded ones, by Richardson's argument.
@@ -467,22 +570,61 @@ mod tests {
         // Far off and not converging: the larger change.
         assert_eq!(quadrature_estimate(1.0, 0.5, 0.8), QUADRATURE_SAFETY * 0.8);
         // Far off and faster than any steady rate: the first change itself.
-        assert_eq!(quadrature_estimate(1.0, 0.5, 50.0), QUADRATURE_SAFETY * 0.5);
+        assert_eq!(
+            quadrature_estimate(1.0, 0.5, 0.5 * 2.0 * MAX_RATE),
+            QUADRATURE_SAFETY * 0.5
+        );
+        // A steady rate faster than the cap: the cap's.
+        let capped = quadrature_estimate(1.0, 1e-6, 1e-6 * 2.0 * MAX_RATE);
+        assert!((capped - QUADRATURE_SAFETY * 1e-6 / (MAX_RATE - 1.0)).abs() < 1e-20);
     }
 
     #[test]
     fn the_aliasing_tail_is_extrapolated_from_the_last_harmonics() {
-        // |c_n| = 2^-n over 16 angles (h = 8): the larger of the last two resolved harmonics is
-        // |c_6|, the decay q = 1/2 per harmonic, and harmonic n = 2 aliases with 14 = N - n:
-        // |c_6| q^(16 - 2 - 6.5) = 2^-6 2^-7.5.
+        // |c_n| = 2^-n over 64 angles (h = 32): a steady decay, so the geometric law. Harmonic
+        // n = 2 aliases with 62 and 66 (even): the envelope's top is |c_28| (the larger of
+        // 30 and 28) at k_1 = 29, q = 1/2 per harmonic.
+        let mags: Vec<f64> = (0..=32).map(|n| 0.5f64.powi(n)).collect();
+        let want = ALIASING_SAFETY
+            * 0.5f64.powi(28)
+            * (0.5f64.powf(62.0 - 29.0) + 0.5f64.powf(66.0 - 29.0));
+        assert!((aliasing(&mags, 2, 64) - want).abs() < 1e-12 * want);
+        // |c_n| = n^-3: the decay slows, so the algebraic law with the local slope, which lies
+        // above the geometric one through the same two envelope points ...
+        let mags: Vec<f64> = (0..=32).map(|n| (n.max(1) as f64).powi(-3)).collect();
+        let algebraic = aliasing(&mags, 2, 64);
+        let (e1, e2) = (mags[28], mags[24]);
+        let q = (e1 / e2).powf(0.25);
+        let geometric = ALIASING_SAFETY * e1 * (q.powf(62.0 - 29.0) + q.powf(66.0 - 29.0));
+        assert!(algebraic > geometric, "{algebraic:e} <= {geometric:e}");
+        // ... and covers the true images |c_62| + |c_66| of the n^-3 law.
+        assert!(algebraic >= 62f64.powi(-3) + 66f64.powi(-3));
+        // An eccentric bar: odd harmonics 1e-6 of the even ones. Its odd harmonics alias with
+        // odd ones only, and their bound follows the odd tail.
+        let mags: Vec<f64> = (0..=32)
+            .map(|n| 0.8f64.powi(n) * if n % 2 == 1 { 1e-6 } else { 1.0 })
+            .collect();
+        assert!(aliasing(&mags, 1, 64) < 1e-5 * aliasing(&mags, 2, 64));
+        // A short turn (16 angles, h = 8): both parities together, as pairs.
         let mags: Vec<f64> = (0..=8).map(|n| 0.5f64.powi(n)).collect();
-        let want = 2.0 * ALIASING_SAFETY * 0.5f64.powi(6) * 0.5f64.powf(7.5);
+        let want = ALIASING_SAFETY * 0.5f64.powi(6) * (0.5f64.powf(7.5) + 0.5f64.powf(11.5));
         assert!((aliasing(&mags, 2, 16) - want).abs() < 1e-15 * want);
         // Too few harmonics for a tail: the largest n >= 1 bounds it.
         assert_eq!(
             aliasing(&[5.0, 1.0, 3.0, 2.0], 1, 6),
             2.0 * ALIASING_SAFETY * 3.0
         );
+        // A flat spectrum and none at all.
+        assert_eq!(aliasing(&[1.0; 33], 2, 64), ALIASING_SAFETY * 2.0);
+        assert_eq!(aliasing(&[0.0; 33], 2, 64), 0.0);
+    }
+
+    #[test]
+    fn the_neighbourhood_keeps_the_parity_and_the_range() {
+        assert_eq!(neighbourhood(&[2, 4], 32), vec![2, 4, 6]);
+        assert_eq!(neighbourhood(&[1], 32), vec![1, 3]);
+        assert_eq!(neighbourhood(&[31, 2], 32), vec![2, 4, 29, 31]);
+        assert_eq!(neighbourhood(&[], 32), Vec::<usize>::new());
     }
 
     #[test]

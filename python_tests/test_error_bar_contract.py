@@ -1,0 +1,94 @@
+"""The error bar as a contract (issue 23): over random setups at the default resolution, it
+covers the error against a converged reference in every regime, and it says something.
+
+The setups, references and figures are ``_error_bar_study.py``'s; ``benches/error_bar.py``
+prints the same table over more setups. ``pytest -s`` shows it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import gravpy
+from _error_bar_study import (
+    MAX_FRACTION_ABOVE_1000,
+    MAX_MEDIAN_RATIO,
+    MIN_COVERAGE,
+    format_summary,
+    study,
+    summarise,
+)
+
+#: Random setups of the contract, and their seed (fixed: the test is deterministic).
+SETUPS = 50
+SEED = 23
+#: The line detector model and references of at most 512 angles keep the test within a minute
+#: (a case that needs more angles is left undecided); ``benches/error_bar.py`` runs the 3d
+#: model and 2048 angles.
+BASE = gravpy.Resolution.default().replace(model="1d")
+MOST_ANGLES = 512
+#: Fewer decided entries than this in a regime would make its coverage a coin toss.
+MIN_DECIDED = 40
+
+
+def test_the_default_error_bar_covers_every_regime_and_is_tight() -> None:
+    summary = summarise(study(SETUPS, SEED, BASE, MOST_ANGLES))
+    print("\n" + format_summary(summary))
+    for regime in summary.regimes:
+        assert regime.decided >= MIN_DECIDED, (regime, format_summary(summary))
+        assert regime.covered >= MIN_COVERAGE, (regime, format_summary(summary))
+    assert summary.median_ratio <= MAX_MEDIAN_RATIO, format_summary(summary)
+    assert summary.above_1000 <= MAX_FRACTION_ABOVE_1000, format_summary(summary)
+
+
+def test_a_half_turn_symmetric_rotor_adds_nothing_to_odd_harmonics() -> None:
+    """The paper's setup with bar 2 off-centre by 0.1 mm: bar 1's odd harmonics are exact
+    zeros, so the odd bar is bar 2's own (issue 23: 1.27e-6 against an error of 4.7e-9)."""
+    paper = gravpy.paper_setup()
+    bar2 = paper.bars[1]
+    setup = paper.replace(bars=(paper.bars[0], type(bar2)(**{**bar2.__dict__, "eccentricity_x": 1e-4})))
+    r = gravpy.sweep(setup, [0.296], configs=["CCW-CW", "CCW-off", "off-CCW"], harmonics=[1, 2])
+    assert r.gamma_error is not None
+    ccw_cw, bar1_only, bar2_only = r.gamma_error[:, 0, 0]
+    # Bar 1 alone: exactly zero, with a zero bar and no warning.
+    assert r.gamma[1, 0, 0] == 0 and bar1_only == 0
+    # Both: bar 2's bar alone, far below the even harmonic's.
+    assert ccw_cw == bar2_only
+    assert 0 < ccw_cw < 1e-3 * r.gamma_error[0, 1, 0] + 1e-3 * abs(r.gamma[0, 0, 0])
+    prism = gravpy.sweep(setup, [0.296], configs=["CCW-CW"], harmonics=[1],
+                         resolution=gravpy.Resolution.default().replace(bar_model="prism", angles=256),
+                         error_bar=False)
+    error = abs(complex(r.gamma[0, 0, 0]) - complex(prism.gamma[0, 0, 0]))
+    assert error <= ccw_cw < 1000 * error
+
+
+def test_odd_harmonics_of_symmetric_bars_are_zero_without_a_warning() -> None:
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gravpy.NumericalAccuracyWarning)
+        r = gravpy.sweep(d0=[0.3, 0.5], harmonics=[1, 3, 5])
+    assert r.gamma_error is not None
+    assert np.all(r.gamma == 0) and np.all(r.gamma_error == 0)
+
+
+def test_convergence_with_its_defaults_warns_only_about_the_resolution_under_study() -> None:
+    """Issue 23: `gravpy convergence` warned that the bar reaches 3.3e-2, its coarsened
+    variant's own bar, while its table showed at most 1.3e-4. The variants are comparisons."""
+    import subprocess
+    import sys
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gravpy.NumericalAccuracyWarning)
+        rows = gravpy.convergence_study()
+    assert max(r.max_rel_change for r in rows if r.axis != "coarsened") < 1e-3
+    # An unconverged resolution under study is still warned about, from its own bar.
+    coarse = gravpy.Resolution.default().replace(detector_length=gravpy.AxisRule(2, 2))
+    with pytest.warns(gravpy.NumericalAccuracyWarning, match="discretisation"):
+        gravpy.convergence_study(d0=(0.3,), configs=["CW-CCW"], harmonics=(2,), resolution=coarse)
+    shown = subprocess.run([sys.executable, "-m", "gravpy", "convergence"], capture_output=True,
+                           text=True, timeout=300)
+    assert shown.returncode == 0, shown.stderr
+    assert "warning" not in shown.stderr, shown.stderr
