@@ -176,11 +176,14 @@ class RotorSeries:
         return complex(self.coefficients[int(n)])
 
     def _weighted(self) -> npt.NDArray[np.complex128]:
-        weights = np.full(len(self.coefficients), 2.0)
+        # Typed explicitly: numpy's stubs give np.full (a fill value, no dtype) and the
+        # product of two arrays of different kinds as Any, or narrower than they are.
+        weights: npt.NDArray[np.float64] = np.full(len(self.coefficients), 2.0, dtype=np.float64)
         weights[0] = 1.0
         if self.samples % 2 == 0:
             weights[-1] = 1.0
-        return weights * self.coefficients
+        weighted: npt.NDArray[np.complex128] = np.multiply(weights, self.coefficients, dtype=np.complex128)
+        return weighted
 
     def eval(self, angle_deg: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """F at absolute angles ``angle_deg`` (degrees, any shape), N.

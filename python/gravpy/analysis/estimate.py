@@ -413,7 +413,11 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
             f"distances would have {count} distances, over the cap of {MAX_GAMMA_GRID}; check "
             "the d0 column (m), pass grid= or use interpolation='exact'"
         )
-    return np.round(start + step * np.arange(count), 12)
+    # float64 throughout (numpy 2.4's stubs type a Python float times an integer arange as
+    # float16).
+    steps: FloatArray = np.arange(count, dtype=np.float64)
+    grid: FloatArray = np.round(start + step * steps, 12)
+    return grid
 
 
 @checked
