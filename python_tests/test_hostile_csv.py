@@ -266,3 +266,53 @@ def test_the_cli_accepts_a_spreadsheet_csv_with_the_same_result(kind: str, case:
         for g, w in zip(got["measurements"], want["measurements"]):
             assert g == w
     assert got == want
+
+
+# --- one absurd measurement (issue 23, item 4) --------------------------------------------------
+
+#: A cell of one measurement that turned the whole campaign into "G = nan" with exit status 0,
+#: and what the refusal must state of the allowed range.
+OVERFLOWING: dict[str, tuple[str, str]] = {
+    "amplitude-1e308": ("amplitude", "1e308"),
+    "f0_hz-1e308": ("f0_hz", "1e308"),
+    "amplitude_su-1e308": ("amplitude_su", "1e308"),
+    "q-1e308": ("q", "1e308"),
+    "q_su-1e308": ("q_su", "1e308"),
+    "f0_hz_su-1e308": ("f0_hz_su", "1e308"),
+}
+
+
+@pytest.fixture(scope="module")
+def overflow_runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Outcome]:
+    d = tmp_path_factory.mktemp("overflow")
+    jobs = {}
+    for case, (column, value) in OVERFLOWING.items():
+        (d / f"{case}.csv").write_text(_set_cell(_clean("measurements"), LINE, column, value), encoding="utf-8")
+        jobs[case] = Job(args=("estimate-g", f"{case}.csv", "--json", *FAST), cwd=d)
+    return run_all(jobs)
+
+
+@pytest.mark.parametrize("case", list(OVERFLOWING))
+def test_one_overflowing_measurement_is_refused_naming_its_row_field_and_range(case: str, overflow_runs: dict[str, Outcome]) -> None:
+    column, _ = OVERFLOWING[case]
+    line = assert_user_error(overflow_runs[case], column, allowed=("at most",))
+    assert f"measurement {LINE - 1}" in line, line
+    assert "nan" not in line.lower(), line
+
+
+@pytest.mark.parametrize("case", list(OVERFLOWING))
+def test_the_api_refuses_an_overflowing_measurement(case: str) -> None:
+    column, value = OVERFLOWING[case]
+    m = gravpy.read_measurements_csv(MEASUREMENTS_CSV)[0]
+    with pytest.raises(gravpy.errors.OutOfRangeError, match=f"^{column} = 1e\\+308 is not allowed: .*at most"):
+        dataclasses.replace(m, **{column: float(value)})
+
+
+def test_an_estimate_that_is_not_finite_is_an_error_not_a_result() -> None:
+    """Whatever makes it so (here a tiny amplitude against its uncertainty, each within its
+    range), G or its uncertainty never comes back NaN or infinite."""
+    ms = gravpy.read_measurements_csv(MEASUREMENTS_CSV)[:3]
+    bad = dataclasses.replace(ms[1], amplitude=1e-320, amplitude_su=1.0)
+    with pytest.raises(gravpy.errors.NumericalError, match="measurement 2.*not a finite number"):
+        gravpy.estimate_g([ms[0], bad, ms[2]], interpolation="exact",
+                          resolution=gravpy.Resolution.default().replace(angles=16))

@@ -66,6 +66,21 @@ __all__ = [
 
 Interpolation = Literal["local", "global", "exact"]
 
+#: The largest value each measured quantity may have, with its unit: orders of magnitude
+#: above any resonant detector (the paper's: v_b0 ~ 3e-8 m/s, Q ~ 4.5e4, f0 ~ 43 Hz), and low
+#: enough that Eq. 2 and the relative uncertainties stay finite in floating point (a value of
+#: 1e308 made every product inf and the whole campaign's G NaN).
+MEASUREMENT_MAXIMA: dict[str, tuple[float, str]] = {
+    "d0": (1e7, "m"),
+    "amplitude": (1.0, "m/s"),
+    "q": (1e12, ""),
+    "f0_hz": (1e6, "Hz"),
+    "amplitude_su": (1.0, "m/s"),
+    "q_su": (1e12, ""),
+    "f0_hz_su": (1e6, "Hz"),
+    "d0_su": (1.0, "m"),
+}
+
 
 
 @dataclass(frozen=True)
@@ -94,6 +109,14 @@ class Measurement:
         Correlation coefficient of the fitted amplitude and Q (0 when unknown).
     label : str
         A free-form name.
+
+    Raises
+    ------
+    ValueError
+        :class:`~gravpy.errors.OutOfRangeError` for a value that is not finite, not > 0
+        (``d0``, ``amplitude``, ``q``, ``f0_hz``) or < 0 (their uncertainties, ``d0_su``), or
+        above its bound in :data:`MEASUREMENT_MAXIMA` (e.g. ``amplitude`` at most 1 m/s,
+        ``f0_hz`` at most 1e6 Hz).
     """
 
     config: str
@@ -122,12 +145,14 @@ class Measurement:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be a finite number")
-        for name in positive:
-            if getattr(self, name) <= 0:
-                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
-        for name in non_negative:
-            if getattr(self, name) < 0:
-                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
+        for name in positive + non_negative:
+            value, (high, unit) = getattr(self, name), MEASUREMENT_MAXIMA[name]
+            low_ok, low = (value > 0, "> 0") if name in positive else (value >= 0, ">= 0")
+            if not (low_ok and value <= high):
+                raise OutOfRangeError(
+                    f"{name} = {value:.6g} is not allowed: it must be {low} and at most {high:g}"
+                    + (f" {unit}" if unit else "")
+                )
         if not -1.0 <= self.amplitude_q_corr <= 1.0:
             raise OutOfRangeError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
 
@@ -357,7 +382,7 @@ class GEstimate:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+            An ImportError with the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
         """
         from . import labelled
 
@@ -376,7 +401,7 @@ class GEstimate:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+            An ImportError with the hint ``pip install pandas`` (``pip install ".[pandas]"`` in a checkout) when pandas is missing.
         """
         from . import labelled
 
@@ -418,6 +443,18 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
     steps: FloatArray = np.arange(count, dtype=np.float64)
     grid: FloatArray = np.round(start + step * steps, 12)
     return grid
+
+
+def _label(m: Measurement) -> str:
+    return f" ({m.label})" if m.label else ""
+
+
+def _check_finite(what: str, values: dict[str, float], hint: str) -> None:
+    """Raise :class:`~gravpy.errors.NumericalError` naming ``what`` and the first of
+    ``values`` that is not a finite number."""
+    for name, value in values.items():
+        if not math.isfinite(value):
+            raise NumericalError(f"{what}: {name} is {value:.6g}, not a finite number; {hint}")
 
 
 @checked
@@ -474,7 +511,7 @@ def estimate_g(
         resolution=resolution, interpolation=interpolation, threads=threads, progress=progress,
     )
     sy = systematics
-    values = []
+    values: list[GValue] = []
     for m in measurements:
         gamma, a = model.at(m.config, m.harmonic, m.d0)
         if not (abs(gamma) > 0 and math.isfinite(abs(gamma))):
@@ -494,6 +531,13 @@ def estimate_g(
             + (sy.lockin * sy.vibrometer_factor) ** 2 + (a * sy.distance / m.d0) ** 2
             + sy.crosstalk**2 + _gamma_su_lookup(gamma_rel_su, m.config, m.harmonic, m.d0) ** 2
         )
+        # Each measurement's numbers stay finite (the field ranges keep them so, but a tiny
+        # amplitude or Q can still overflow a ratio): a non-finite one would make the whole
+        # campaign's G NaN.
+        _check_finite(f"measurement {len(values) + 1}{_label(m)}", {
+            "G": abs(g_c), "its relative statistical uncertainty": statistical,
+            "its relative systematic uncertainty": systematic,
+        }, "check its amplitude, q, f0_hz and their uncertainties")
         values.append(GValue(
             measurement=m, gamma=gamma, exponent=a, g_complex=complex(g_c), g=abs(g_c),
             phase_difference_deg=math.degrees(np.angle(g_c)),
@@ -503,6 +547,12 @@ def estimate_g(
     sigma = np.array([v.statistical for v in values]) * g
     if np.any(sigma <= 0):
         raise OutOfRangeError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
+    if not np.all(np.isfinite(1.0 / sigma**2)):
+        i = int(np.argmin(np.isfinite(1.0 / sigma**2)))
+        raise NumericalError(
+            f"measurement {i + 1}{_label(values[i].measurement)}: its statistical uncertainty of G, "
+            f"{sigma[i]:.6g}, is too small to weight in floating point; check amplitude_su and q_su"
+        )
     w = 1.0 / sigma**2
     mean = float(np.sum(w * g) / np.sum(w))
     stat = float(1.0 / math.sqrt(np.sum(w)))
@@ -513,6 +563,10 @@ def estimate_g(
     dof = g.size - 1
     chi2 = float(np.sum(w * (g - mean) ** 2)) / dof if dof > 0 else float("nan")
     spread = float(np.std(g, ddof=1) / mean) if g.size > 1 else float("nan")
+    # The result itself, whatever the cause: never "G = nan" with success.
+    _check_finite(f"the estimate from {g.size} measurements", {
+        "G": mean, "its statistical uncertainty": stat, "its systematic uncertainty": systematic,
+    }, "check the measurements' amplitude, q, f0_hz and their uncertainties")
     return GEstimate(
         g=mean, statistical=stat, systematic=systematic, combined=math.hypot(stat, systematic),
         k=k, chi2_reduced=chi2, relative_spread=spread, values=tuple(values),
