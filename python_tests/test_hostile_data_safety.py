@@ -397,3 +397,81 @@ def test_json_written_and_printed_agree_on_null(round_trip_runs: dict[str, Any])
     printed = strict_json(outcome.stdout)
     written = json.loads((d / "out.json").read_text(encoding="utf-8"))
     assert printed["chi2_reduced"] is None and written["chi2_reduced"] is None
+
+
+# --- small ones (issue 23, item 7) --------------------------------------------------------------
+
+#: What an edited setup file holds before a second `setup --dump` (any bytes will do).
+EDITED = b"# my edited setup\n"
+
+
+def _edited(name: str) -> Callable[[Path], None]:
+    return lambda d: (d / name).write_bytes(EDITED)
+
+
+def _linked(name: str, target: str, content: "bytes | None" = PREVIOUS) -> Callable[[Path], None]:
+    """``name`` a symlink to ``target`` (in a folder of its own), which holds ``content``
+    (``None``: the link dangles)."""
+    def make(d: Path) -> None:
+        (d / "elsewhere").mkdir()
+        if content is not None:
+            (d / "elsewhere" / target).write_bytes(content)
+        (d / name).symlink_to(Path("elsewhere") / target)
+
+    return make
+
+
+SMALL_ONES: dict[str, Prepare] = {
+    "empty-out": _job("table2", "--d0-count", "3", "--out", "", *FAST),
+    "blank-out": _job("force", "--d0", "0.3", "--out", " ", *FAST),
+    "empty-scheduler": _job("uncertainty", "--samples", "2", "--d0", "0.3", "--scheduler", "", *FAST),
+    "dump-over-an-edited-file": _with(_edited("my.toml"), "setup", "--dump", "--out", "my.toml"),
+    "setup-over-an-existing-json": _with(_edited("my.json"), "setup", "--out", "my.json"),
+    "dump-over-an-edited-file-forced": _with(_edited("my.toml"), "setup", "--dump", "--out", "my.toml", "--force"),
+    "dump-to-a-new-file": _job("setup", "--dump", "--out", "my.toml"),
+    "out-symlink-to-a-file": _with(_linked("link.json", "target.json"), "force", "--d0", "0.3", "--out", "link.json", *FAST),
+    "out-dangling-symlink": _with(_linked("link.csv", "target.csv", None), "table2", "--d0-count", "3", "--out", "link.csv", *FAST),
+}
+
+
+@pytest.fixture(scope="module")
+def small_runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    return _run_cases(SMALL_ONES, tmp_path_factory.mktemp("small-ones"))
+
+
+@pytest.mark.parametrize(("case", "option"), [("empty-out", "--out"), ("blank-out", "--out"),
+                                              ("empty-scheduler", "--scheduler")])
+def test_an_empty_out_or_scheduler_is_a_usage_error(case: str, option: str, small_runs: dict[str, Any]) -> None:
+    outcome, before, after, _ = small_runs[case]
+    assert_user_error(outcome, option)
+    assert_unchanged(before, after)
+
+
+@pytest.mark.parametrize("case", ["dump-over-an-edited-file", "setup-over-an-existing-json"])
+def test_setup_refuses_to_overwrite_an_existing_file_without_force(case: str, small_runs: dict[str, Any]) -> None:
+    outcome, before, after, _ = small_runs[case]
+    assert_user_error(outcome, "--out", allowed=("--force",))
+    assert_unchanged(before, after)
+
+
+@pytest.mark.parametrize("case", ["dump-over-an-edited-file-forced", "dump-to-a-new-file"])
+def test_setup_dump_writes_a_new_file_or_with_force_over_one(case: str, small_runs: dict[str, Any]) -> None:
+    outcome, _, after, d = small_runs[case]
+    assert_success(outcome)
+    assert gravpy.load_setup(d / "my.toml") == gravpy.paper_setup()
+    assert not [n for n in after if n.startswith(".")], after  # no temporary file left
+
+
+@pytest.mark.parametrize(("case", "link", "target"), [("out-symlink-to-a-file", "link.json", "target.json"),
+                                                      ("out-dangling-symlink", "link.csv", "target.csv")])
+def test_an_out_symlink_is_written_through_to_its_target(case: str, link: str, target: str, small_runs: dict[str, Any]) -> None:
+    """As editors do: the link stays a link to the same name, the file it names gets the
+    results (atomically: no temporary file left beside the link or the target)."""
+    outcome, before, after, d = small_runs[case]
+    assert_success(outcome)
+    assert after[link] == before[link] == ("symlink", str(Path("elsewhere") / target))
+    written = (d / "elsewhere" / target).read_bytes()
+    assert written != PREVIOUS and written.strip(), written[:200]
+    if target.endswith(".json"):
+        assert isinstance(json.loads(written), dict), written[:200]  # the whole result
+    assert sorted(after) == sorted({*before, f"elsewhere/{target}"}), after

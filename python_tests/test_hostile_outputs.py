@@ -31,6 +31,7 @@ from _hostile import (
     assert_user_error,
     finite_numbers,
     max_harmonic,
+    run,
     run_all,
     strict_json,
 )
@@ -350,3 +351,24 @@ def test_api_paper_distance_is_not_warned_about() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         gravpy.sweep(d0=[0.3, 1.0], harmonics=[2, 4])
+
+
+# --- numbers in messages (issue 23, item 7) -----------------------------------------------------
+
+#: The longest error line a value of any magnitude may give (a 1e-300 radius gave 1 090
+#: characters: the number written out in full).
+MAX_ERROR_LINE = 300
+
+
+@pytest.mark.parametrize(("radius", "inner_radius"), [(1e-300, 0.5), (1e300, 2e300)])
+def test_an_extreme_value_in_an_error_is_printed_short(radius: float, inner_radius: float, tmp_path: Path) -> None:
+    """Values in messages are shown as %.6g (1e-300), never written out digit by digit."""
+    body = gravpy.Cylinder(radius=0.05, height=0.01, density=1000.0, x=0.4)
+    setup = dataclasses.replace(gravpy.paper_setup(), bodies=(body,))
+    text = setup.to_toml().replace("radius = 0.05", f"radius = {radius!r}").replace(
+        "inner_radius = 0.0", f"inner_radius = {inner_radius!r}")
+    assert f"\nradius = {radius!r}" in text and f"inner_radius = {inner_radius!r}" in text
+    (tmp_path / "s.toml").write_text(text, encoding="utf-8")
+    o = run(Job(args=("setup", "--setup", "s.toml"), cwd=tmp_path))
+    line = assert_user_error(o, "inner_radius")
+    assert len(line) <= MAX_ERROR_LINE and f"{radius:.6g}" in line, line

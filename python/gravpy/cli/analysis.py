@@ -13,7 +13,7 @@ import numpy as np
 from .._optional import require
 from .processes import StopWorkersOnError, ignore_sigint
 from .output import number
-from .values import AppendDistance, bounded, relative_uncertainty
+from .values import AppendDistance, bounded, non_empty, relative_uncertainty
 from ..analysis.criteria import COVERAGE_K, MIN_R2
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
 from ..errors import InputFileError, OutOfRangeError, with_context
@@ -58,7 +58,8 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
     u.add_argument("--chunk-size", type=int, default=32, metavar="N", help="samples per task (default: %(default)s)")
     par = u.add_mutually_exclusive_group()
     par.add_argument("--workers", type=int, metavar="N", help="run the samples on N local processes")
-    par.add_argument("--scheduler", metavar="ADDRESS", help="run the samples on a dask.distributed scheduler")
+    par.add_argument("--scheduler", metavar="ADDRESS", type=non_empty("a scheduler address, e.g. tcp://host:8786"),
+                     help="run the samples on a dask.distributed scheduler")
 
     b = subparsers.add_parser(
         "budget", parents=[common], help="the error budget of G (Table 1)",
@@ -104,7 +105,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
 
 def _needs_dask(args: argparse.Namespace) -> None:
     """Before any work: --scheduler needs dask.distributed."""
-    if args.scheduler:
+    if args.scheduler is not None:
         require("distributed", extra="distributed", what="dask schedulers", package="dask.distributed")
 
 
@@ -121,7 +122,7 @@ def _open_executor(args: argparse.Namespace, stack: ExitStack) -> ExecutorLike:
         )
         stack.push(StopWorkersOnError(pool))
         return pool
-    if args.scheduler:
+    if args.scheduler is not None:
         distributed: Any = require("distributed", extra="distributed", what="dask schedulers",
                                    package="dask.distributed")
         client: Any = stack.enter_context(distributed.Client(args.scheduler))

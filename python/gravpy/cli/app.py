@@ -24,7 +24,8 @@ from .._gravpy import __version__
 from .._optional import check
 from ..io.files import same_file_as
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS, json_safe, provenance, write_netcdf, write_results
-from .output import configure_streams, one_line
+from .output import configure_streams, one_line, short_numbers
+from .values import non_empty
 from .processes import (
     INTERRUPTED,
     INTERRUPTED_STATUS,
@@ -70,7 +71,7 @@ def _common_options() -> _Parser:
     common.add_argument("--setup", metavar="FILE", help="TOML setup file (default: the paper's setup)")
     common.add_argument("--json", action="store_true", help="machine-readable output on stdout")
     common.add_argument(
-        "--out", metavar="FILE",
+        "--out", metavar="FILE", type=non_empty("a file name"),
         help="also write the results to FILE: .json (what --json prints), .csv (the table, "
         "with a commented header recording the gravpy version, command, setup and resolution) "
         "or, for force, table2, convergence, uncertainty and estimate-g, .nc (NetCDF of the "
@@ -96,7 +97,8 @@ def _common_options() -> _Parser:
     common.add_argument("--no-progress", action="store_true", help="no progress bar")
     common.add_argument(
         "--force", action="store_true",
-        help="compute even when the cost estimate is over the budget (see 'Limits' in docs/guide.md)",
+        help="compute even when the cost estimate is over the budget (see 'Limits' in docs/guide.md); "
+        "for setup, also replace an existing --out file",
     )
     return common
 
@@ -148,7 +150,7 @@ def _resolution(args: argparse.Namespace) -> Resolution:
 
 def _check_out(args: argparse.Namespace) -> None:
     """Fail before any computation when ``--out`` cannot be written."""
-    if not getattr(args, "out", None):
+    if getattr(args, "out", None) is None:
         return
     p = Path(args.out)
     allowed = tuple(getattr(args, "out_formats", RESULT_FORMATS))
@@ -174,7 +176,7 @@ def _check_out(args: argparse.Namespace) -> None:
 
 
 def _error(message: object) -> int:
-    print(f"gravpy: error: {one_line(str(message))}", file=sys.stderr)
+    print(f"gravpy: error: {one_line(short_numbers(str(message)))}", file=sys.stderr)
     return 2
 
 
@@ -183,7 +185,7 @@ def _print_warnings(caught: list[warnings.WarningMessage]) -> None:
     for w in caught:
         if issubclass(w.category, RuntimeWarning) and "encountered in" in str(w.message):
             continue  # numpy's floating-point noise: results are checked for finiteness
-        text = one_line(str(w.message))
+        text = one_line(short_numbers(str(w.message)))
         if text not in seen:
             seen.add(text)
             print(f"gravpy: warning: {text}", file=sys.stderr)
@@ -245,7 +247,7 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
             json.dump(json_safe(out), sys.stdout, indent=2, allow_nan=False)
             sys.stdout.write("\n")
             sys.stdout.flush()
-        suffix = Path(args.out).suffix.lower() if getattr(args, "out", None) else ""
+        suffix = Path(args.out).suffix.lower() if getattr(args, "out", None) is not None else ""
         command = "gravpy " + " ".join(shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
         if suffix in RESULT_FORMATS:
             write_results(args.out, out, {**provenance(setup, res), "command": command}, what="--out")

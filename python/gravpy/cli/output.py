@@ -7,10 +7,11 @@ from __future__ import annotations
 
 import codecs
 import math
+import re
 import sys
 from typing import TextIO
 
-__all__ = ["ASCII_FALLBACK", "configure_streams", "number", "one_line"]
+__all__ = ["ASCII_FALLBACK", "configure_streams", "number", "one_line", "short_numbers"]
 
 #: ASCII spellings of the non-ASCII characters gravpy prints.
 ASCII_FALLBACK = {
@@ -53,6 +54,25 @@ def number(value: float, spec: str, unknown: str = "undefined") -> str:
     """``value`` formatted with ``spec``, or ``unknown`` for NaN or an infinity (printed
     results never show nan or inf)."""
     return format(value, spec) if math.isfinite(value) else unknown
+
+
+#: A number written out in positional notation, not part of a name or path: Rust's `{}`
+#: prints 1e-300 as "0." and 299 zeros and a 1, and 1e300 as 301 digits.
+_POSITIONAL = re.compile(r"(?<![\w./-])-?\d+(?:\.\d+)?(?![\w/-]|\.\w)")
+#: Digits beyond which a number is positional padding, not precision: a double's shortest
+#: exact form has at most 17 significant digits.
+_MAX_DIGITS = 17
+
+
+def short_numbers(message: str) -> str:
+    """``message`` with every number of more than 17 digits (zeros written out) shown as
+    ``%.6g``, so that a value of 1e-300 in an error is ``1e-300``, not 302 characters."""
+
+    def shorten(m: "re.Match[str]") -> str:
+        text = m.group(0)
+        return f"{float(text):.6g}" if sum(c.isdigit() for c in text) > _MAX_DIGITS else text
+
+    return _POSITIONAL.sub(shorten, message)
 
 
 def one_line(message: str) -> str:

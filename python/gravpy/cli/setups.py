@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +13,7 @@ from .._engine.resolution import Resolution
 from .._engine.setups import Setup, paper_setup
 from ..io.files import write_text
 from ..io.setup_file import setup_template
+from ..errors import OutputFileError
 
 __all__ = ["register"]
 
@@ -25,7 +27,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "print its detector's resonance, modal mass and time constant, each rotor's smallest "
         "distance and the configurations. With --dump: print the setup as a commented TOML "
         "file, every key with its unit and meaning, to start your own from (--out FILE.toml "
-        "writes it to a file).",
+        "writes it to a file; an existing file is replaced only with --force).",
     )
     p.add_argument("--dump", action="store_true", help="print the setup as a commented TOML template")
     p.set_defaults(run=_run, out_formats=(".toml", ".json"))
@@ -44,7 +46,11 @@ def _properties(s: Setup) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
-    to_file = bool(args.out) and Path(args.out).suffix.lower() == ".toml"
+    # A setup file is written to be edited: a second --dump must not silently replace the
+    # edited one (the results other commands write to --out are theirs to replace).
+    if args.out is not None and os.path.lexists(args.out) and not args.force:
+        raise OutputFileError(f"--out {args.out}: the file exists; pass --force to overwrite it")
+    to_file = args.out is not None and Path(args.out).suffix.lower() == ".toml"
     out: dict[str, Any] = {"setup": setup.to_dict(), "properties": _properties(setup)}
     if args.dump or to_file:
         text = setup_template(setup)

@@ -10,7 +10,7 @@ from typing import Any, Callable, Optional, Sequence, Union
 
 from .._engine.limits import MAX_D0_COUNT
 
-__all__ = ["AppendDistance", "bounded", "relative_uncertainty"]
+__all__ = ["AppendDistance", "bounded", "non_empty", "relative_uncertainty"]
 
 
 def bounded(low: float, high: float, what: str) -> Callable[[str], float]:
@@ -27,6 +27,20 @@ def bounded(low: float, high: float, what: str) -> Callable[[str], float]:
         return value
 
     parse.__name__ = "number"  # what argparse calls the type in its messages
+    return parse
+
+
+def non_empty(what: str) -> Callable[[str], str]:
+    """An option type: any text but the empty one (or only blanks), which would otherwise read
+    as "not given" (``--out ''`` writing nothing, ``--scheduler ''`` running locally);
+    ``what`` the value must be, for the message."""
+
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be {what}")
+        return text
+
+    parse.__name__ = "text"  # what argparse calls the type in its messages
     return parse
 
 

@@ -2,7 +2,8 @@
 file gravpy writes.
 
 A file is written to a temporary file in the same folder, flushed to disk, then renamed over
-the target (:func:`os.replace` is atomic within one file system): a write that fails (disk
+the target (:func:`os.replace` is atomic within one file system); a symbolic link is written
+through to the file it names, and stays a link. A write that fails (disk
 full, a file-size limit, a read-only folder, Ctrl-C) leaves the previous file byte for byte,
 and the temporary file is removed. A file that cannot be read or written gives a
 ``ValueError`` naming it and the reason (:class:`~gravpy.errors.InputFileError` or
@@ -91,6 +92,13 @@ def atomic_path(path: PathLike, *, what: str = "--out") -> Iterator[Path]:
     target = Path(path)
     if target.is_dir():
         raise OutputFileError(f"{what} {path}: is a folder, not a file")
+    if target.is_symlink():
+        # Written through to the file the link names, as editors do: the temporary file goes
+        # beside that file (the rename stays within its file system) and replaces it, so the
+        # link itself is kept. A dangling link creates the file it names.
+        target = Path(os.path.realpath(target))
+        if target.is_dir():
+            raise OutputFileError(f"{what} {path}: is a folder, not a file")
     tmp = target.with_name(f".{target.stem}.{os.urandom(4).hex()}.tmp{target.suffix}")
     try:
         # O_EXCL: never follow or reuse an existing entry; 0o666 & ~umask as open() would.
