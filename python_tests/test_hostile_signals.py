@@ -160,10 +160,10 @@ class Child:
             time.sleep(0.005)
         return float("inf")
 
-    def survivors(self) -> list[tuple[int, str]]:
-        """What is left of the group after GROUP_GRACE."""
+    def survivors(self, grace: float = GROUP_GRACE) -> list[tuple[int, str]]:
+        """What is left of the group after ``grace`` seconds (at once when nothing is)."""
         start = time.perf_counter()
-        while time.perf_counter() - start < GROUP_GRACE:
+        while time.perf_counter() - start < grace:
             left = _alive(self.pgid)
             if not left:
                 return []
@@ -276,6 +276,38 @@ def test_a_signal_to_uncertainty_workers_ends_the_whole_group(case: str, child_f
         assert "Traceback" not in c.stderr(), c.text()
     left = c.survivors()
     assert left == [], f"still running {GROUP_GRACE} s after the main process ended: {left}"
+
+
+#: How long the orphaned workers and the resource tracker may take to go once the main
+#: process has ended, on a loaded machine (polled: the test ends as soon as they are gone).
+ORPHAN_GRACE = 30.0
+
+#: Ways the main process ends with its workers busy (issue 23, item 3): a hang-up (its
+#: terminal closed) and SIGTERM are handled, and end the workers with no "leaked semaphore"
+#: warning from the resource tracker; SIGKILL runs nothing in it, so its workers must see
+#: their parent go by themselves.
+PARENT_ENDINGS = {
+    "sighup-to-the-main-process": signal.SIGHUP,
+    "sigterm-to-the-main-process": signal.SIGTERM,
+    "sigkill-to-the-main-process": signal.SIGKILL,
+}
+
+
+@pytest.mark.parametrize("case", list(PARENT_ENDINGS))
+def test_uncertainty_workers_end_with_the_main_process_however_it_ends(case: str, child_factory: Any, force_uncertainty: tuple[str, ...]) -> None:
+    sig = PARENT_ENDINGS[case]
+    c = child_factory(_gravpy(*UNCERTAINTY, *force_uncertainty))
+    c.wait_busy(cpu=0.5, workers=2)
+    latency = c.signal(sig, limit=ORPHAN_GRACE)
+    assert latency < ORPHAN_GRACE, c.text()
+    if sig != signal.SIGKILL:
+        assert latency < SIGNAL_LATENCY, f"{latency:.2f} s: {c.text()}"
+        assert c.process.returncode == 128 + sig, c.text()
+    left = c.survivors(ORPHAN_GRACE)
+    assert left == [], f"still running {ORPHAN_GRACE} s after the main process ended: {left}"
+    if sig != signal.SIGKILL:
+        # The tracker prints its warning as it exits: it has exited now.
+        assert "leaked" not in c.stderr() and "Traceback" not in c.stderr(), c.text()
 
 
 # --- the API ------------------------------------------------------------------------------------

@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from contextlib import ExitStack
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._optional import require
-from .processes import StopWorkersOnError, ignore_sigint
+from .processes import StopWorkersOnError, worker_initializer
 from .output import number
 from .values import AppendDistance, bounded, non_empty, relative_uncertainty
 from ..analysis.criteria import COVERAGE_K, MIN_R2
@@ -118,7 +119,8 @@ def _open_executor(args: argparse.Namespace, stack: ExitStack) -> ExecutorLike:
 
         # spawn: workers start clean (fork works too; spawn also suits macOS and Windows).
         pool = concurrent.futures.ProcessPoolExecutor(
-            args.workers, mp_context=multiprocessing.get_context("spawn"), initializer=ignore_sigint
+            args.workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=worker_initializer, initargs=(os.getpid(),),
         )
         stack.push(StopWorkersOnError(pool))
         return pool

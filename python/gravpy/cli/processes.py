@@ -1,8 +1,9 @@
-"""The command's worker processes end with it: SIGTERM to the command ends its workers and
-exits with status 143 (128 + SIGTERM); Ctrl-C or an error stops them instead of waiting for
-their running chunks; the workers themselves leave SIGINT to the main process, which stops
-them (so Ctrl-C in a terminal, sent to the whole group, prints one line, not a traceback per
-worker)."""
+"""The command's worker processes end with it: SIGTERM or SIGHUP (its terminal closed) to the
+command ends its workers and exits with status 128 + the signal (143, 129); Ctrl-C or an error
+stops them instead of waiting for their running chunks; the workers themselves leave SIGINT to
+the main process, which stops them (so Ctrl-C in a terminal, sent to the whole group, prints
+one line, not a traceback per worker), and end when the main process ends however it ends
+(:func:`gravpy._engine.parent_death.die_with_parent`: also after SIGKILL)."""
 
 from __future__ import annotations
 
@@ -13,19 +14,31 @@ import threading
 from types import FrameType, TracebackType
 from typing import Any, Optional
 
-__all__ = ["ignore_sigint", "install_sigterm_handler", "restore_sigterm_handler", "stop_workers",
-           "StopWorkersOnError"]
+__all__ = ["ignore_sigint", "worker_initializer", "install_sigterm_handler",
+           "restore_sigterm_handler", "stop_workers", "StopWorkersOnError"]
 
 #: Exit status after SIGTERM.
 SIGTERM_STATUS = 128 + signal.SIGTERM
+#: The signals that end the command and its workers at once: SIGTERM, and SIGHUP where there
+#: is one (its default action would leave the workers running).
+ENDING_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
 #: What Ctrl-C prints, and the exit status after it (128 + SIGINT).
 INTERRUPTED = "gravpy: interrupted"
 INTERRUPTED_STATUS = 128 + signal.SIGINT
 
 
 def ignore_sigint() -> None:
-    """Initializer of a worker process: SIGINT is for the main process, which stops it."""
+    """SIGINT is for the main process, which stops the worker."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def worker_initializer(parent: int) -> None:
+    """Initializer of a worker process (``initargs=(os.getpid(),)``): SIGINT ignored, and the
+    worker ends when ``parent``, the command, ends."""
+    from .._engine.parent_death import die_with_parent
+
+    ignore_sigint()
+    die_with_parent(parent)
 
 
 def stop_workers() -> None:
@@ -51,30 +64,48 @@ def _quiet_manager_thread(args: Any) -> None:
     sys.__excepthook__(args.exc_type, args.exc_value, args.exc_traceback)
 
 
-def _on_sigterm(signum: int, frame: Optional[FrameType]) -> None:
+def _release_semaphores() -> None:
+    """Unlink the semaphores of this process's pool queues and tell the resource tracker, as
+    a normal exit does: after os._exit the tracker would find them and print a two-line
+    "leaked semaphore objects" warning."""
+    util = sys.modules.get("multiprocessing.util")
+    run_finalizers = getattr(util, "_run_finalizers", None)
+    if run_finalizers is not None:
+        # The finalizers of priority >= 0: the semaphores' unlinking (priority 0) and the
+        # queues' closing (10), not the joins of threads that may wait on dead workers.
+        run_finalizers(0)
+
+
+def _on_ending_signal(signum: int, frame: Optional[FrameType]) -> None:
     stop_workers()
+    _release_semaphores()
     sys.stderr.flush()
     # Not SystemExit: unwinding would wait for the workers' running chunks.
-    os._exit(SIGTERM_STATUS)
+    os._exit(128 + signum)
 
 
 def install_sigterm_handler() -> Any:
-    """SIGTERM ends the command and its workers (main thread only; elsewhere a no-op).
+    """SIGTERM and SIGHUP end the command and its workers (main thread only; elsewhere a
+    no-op).
 
     Returns
     -------
-    The previous handler, for :func:`restore_sigterm_handler` (``None``: nothing installed).
+    The previous handlers, for :func:`restore_sigterm_handler` (``None``: nothing installed).
     """
+    previous = {}
     try:
-        return signal.signal(signal.SIGTERM, _on_sigterm)
+        for sig in ENDING_SIGNALS:
+            previous[sig] = signal.signal(sig, _on_ending_signal)
     except ValueError:  # not the main thread (gravpy.cli.main called from a thread)
         return None
+    return previous
 
 
 def restore_sigterm_handler(previous: Any) -> None:
-    """Put back the handler :func:`install_sigterm_handler` replaced."""
+    """Put back the handlers :func:`install_sigterm_handler` replaced."""
     if previous is not None:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 class StopWorkersOnError:
