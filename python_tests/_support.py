@@ -85,3 +85,21 @@ def refined_exponent(x: np.ndarray, y: np.ndarray, start: float) -> float:
         if abs(da) < 1e-17 * max(1.0, abs(float(a))):
             break
     return float(a)
+
+
+def forced_in_worker(_chunk: object) -> bool:
+    """Whether a chunk runs inside a ``forcing`` block (top level: a spawned worker imports
+    it from here, as map_chunks' function)."""
+    from gravpy._engine.limits import forced
+
+    return forced()
+
+
+def warn_in_worker(message: str) -> str:
+    """Warn with ``message`` twice (one warning travels once), then return it (a chunk's
+    function for map_chunks)."""
+    import warnings
+
+    for _ in range(2):
+        warnings.warn(message, UserWarning)
+    return message

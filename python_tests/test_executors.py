@@ -19,7 +19,7 @@ from gravpy._engine.caller_warnings import NumericalAccuracyWarning
 from gravpy._engine.sweep import chunked_sweep
 from gravpy.analysis.uncertainty import model_uncertainty
 
-from _support import COARSE
+from _support import COARSE, forced_in_worker, warn_in_worker
 
 SWEEP_FIELDS = ("coefficient", "gamma", "velocity", "force_amplitude", "force_phase",
                 "static_force", "bar_coefficients", "d0")
@@ -210,3 +210,45 @@ def test_force_reaches_the_qmc_workers(monkeypatch: pytest.MonkeyPatch) -> None:
     with limits.forcing():
         local = model_uncertainty(**options)
     assert np.array_equal(forced.gamma_samples, local.gamma_samples)
+
+
+@pytest.fixture(scope="module")
+def spawned_pool() -> Iterator[concurrent.futures.ProcessPoolExecutor]:
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        yield pool
+
+
+def test_a_forcing_block_reaches_worker_processes_and_threads(
+        spawned_pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """``--force`` (the caller's ``forcing`` block) holds in every chunk, whatever ran it:
+    a worker process or an executor's thread sees neither the caller's context nor a
+    monkeypatched budget (issue 23, item 9)."""
+    from gravpy._engine import limits
+
+    with concurrent.futures.ThreadPoolExecutor(1) as threads:
+        for pool in (spawned_pool, threads):
+            assert executors.map_chunks(forced_in_worker, [0, 1], executor=pool) == [False, False]
+            with limits.forcing():
+                assert executors.map_chunks(forced_in_worker, [0, 1], executor=pool) == [True, True], pool
+
+
+def test_warnings_of_worker_processes_go_through_the_callers_filters(
+        spawned_pool: concurrent.futures.ProcessPoolExecutor, capfd: pytest.CaptureFixture[str]) -> None:
+    """A warning raised in a worker process is issued again in the caller's process, where
+    its filters decide: recorded, turned into an error, or ignored; never printed raw on the
+    worker's stderr (issue 23, item 9)."""
+    capfd.readouterr()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        out = executors.map_chunks(warn_in_worker, ["first chunk", "second chunk"], executor=spawned_pool)
+    assert out == ["first chunk", "second chunk"]
+    assert [(w.category, str(w.message)) for w in caught] == [
+        (UserWarning, "first chunk"), (UserWarning, "second chunk")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UserWarning, match="third chunk"):
+            executors.map_chunks(warn_in_worker, ["third chunk"], executor=spawned_pool)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        executors.map_chunks(warn_in_worker, ["ignored chunk"], executor=spawned_pool)
+    assert "chunk" not in capfd.readouterr().err

@@ -135,10 +135,10 @@ def test_chunks_queued_before_a_ctrl_c_are_not_started(monkeypatch: pytest.Monke
     (they would keep it busy after the interrupt); work submitted afterwards runs."""
     from gravpy._engine import executors, interrupts
 
-    queued = executors._UnlessInterrupted(abs, time.time())
-    assert queued(-2) == 2
+    queued = executors._Chunk(abs, time.time())
+    assert queued(-2) == (2, [])
     monkeypatch.setattr(interrupts, "_last_interrupt", time.time() + 1e-3)
     with pytest.raises(KeyboardInterrupt):
         queued(-2)
     time.sleep(2e-3)
-    assert executors._UnlessInterrupted(abs, time.time())(-3) == 3
+    assert executors._Chunk(abs, time.time())(-3) == (3, [])

@@ -13,15 +13,23 @@ choice:
 Results come back in submission order whatever the completion order, and every chunk is a pure
 function of its input, so the result is bit-identical whichever executor ran it. Ctrl-C
 (``KeyboardInterrupt``) cancels the chunks that have not started and propagates.
+
+A chunk runs as the caller's code would: inside the caller's :func:`~gravpy._engine.limits.forcing`
+block (``--force``) when there is one, and, in another process, with its warnings recorded
+there and issued again in the caller's process, in chunk order, where the caller's warning
+filters see them (instead of going to the worker's stderr).
 """
 
 from __future__ import annotations
 
 import importlib
+import os
 import time
+import warnings
 from typing import TYPE_CHECKING, Any, Callable, Generic, Optional, Sequence, TypeVar, Union
 
 from .interrupts import interrupted_since
+from .limits import forced, forcing
 from ..errors import InvalidValueError, OutOfRangeError
 
 __all__ = ["ExecutorLike", "is_dask_client", "check_executor", "map_chunks", "chunked"]
@@ -129,19 +137,54 @@ def map_chunks(
         bar.close()
 
 
-class _UnlessInterrupted(Generic[T, R]):
-    """``fn`` as a task, not started in a process that received Ctrl-C after the task was
-    submitted (:func:`gravpy._engine.interrupts.interrupted_since`): the chunks an executor had
-    already queued for a worker then end at once with ``KeyboardInterrupt``, instead of each
-    running to its end. Work submitted after the interrupt runs as usual."""
+#: A warning recorded in a worker: (message, category, filename, lineno).
+_Warning = tuple[Warning, type[Warning], str, int]
+
+
+class _Chunk(Generic[T, R]):
+    """``fn`` as a task (picklable when ``fn`` is), run as the caller would run it.
+
+    - Not started in a process that received Ctrl-C after the task was submitted
+      (:func:`gravpy._engine.interrupts.interrupted_since`): the chunks an executor had
+      already queued for a worker then end at once with ``KeyboardInterrupt``, instead of
+      each running to its end. Work submitted after the interrupt runs as usual.
+    - Inside a :func:`~gravpy._engine.limits.forcing` block when the caller was in one: an
+      executor's worker (a thread or another process) does not see the caller's context.
+    - In a process other than the caller's, with its warnings recorded and returned, so that
+      :func:`_reissue` warns with them in the caller's process. In the caller's own process (a
+      thread pool) warnings go through its filters as they are: ``catch_warnings`` changes
+      process-wide state and is not safe on a second thread.
+    """
 
     def __init__(self, fn: Callable[[T], R], submitted: float) -> None:
         self.fn, self.submitted = fn, submitted
+        self.force, self.caller = forced(), os.getpid()
 
-    def __call__(self, chunk: T) -> R:
+    def __call__(self, chunk: T) -> tuple[R, list[_Warning]]:
         if interrupted_since(self.submitted):
             raise KeyboardInterrupt
-        return self.fn(chunk)
+        with forcing(self.force):
+            if os.getpid() == self.caller:
+                return self.fn(chunk), []
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")  # the caller's filters decide
+                value = self.fn(chunk)
+        out: list[_Warning] = []
+        for w in caught:
+            item = (w.message if isinstance(w.message, Warning) else w.category(str(w.message)),
+                    w.category, w.filename, w.lineno)
+            # A warning raised on every sample of a chunk travels once.
+            if all((str(o[0]), o[1], o[2], o[3]) != (str(item[0]), *item[1:]) for o in out):
+                out.append(item)
+        return value, out
+
+
+def _reissue(parts: list[tuple[R, list[_Warning]]]) -> list[R]:
+    """The chunks' values; their workers' warnings issued here, in chunk order."""
+    for _, caught in parts:
+        for message, category, filename, lineno in caught:
+            warnings.warn_explicit(message, category, filename, lineno)
+    return [value for value, _ in parts]
 
 
 def _map_futures(
@@ -153,14 +196,14 @@ def _map_futures(
 ) -> list[R]:
     import concurrent.futures
 
-    task = _UnlessInterrupted(fn, time.time())
+    task = _Chunk(fn, time.time())
     futures = [executor.submit(task, c) for c in chunks]
     index = {f: i for i, f in enumerate(futures)}
     try:
         for f in concurrent.futures.as_completed(futures):
             f.result()  # raise a worker's error as soon as it arrives
             bar.update(weights[index[f]])
-        return [f.result() for f in futures]
+        return _reissue([f.result() for f in futures])
     except BaseException:
         for f in futures:
             f.cancel()
@@ -171,15 +214,16 @@ def _map_dask(
     fn: Callable[[T], R], chunks: Sequence[T], client: Any, bar: Any, weights: list[int]
 ) -> list[R]:
     distributed: Any = importlib.import_module("distributed")
+    task = _Chunk(fn, time.time())
     # pure=False: never deduplicate or cache chunks by their arguments' hash.
-    futures = [client.submit(fn, c, pure=False) for c in chunks]
+    futures = [client.submit(task, c, pure=False) for c in chunks]
     index = {f.key: i for i, f in enumerate(futures)}
     try:
         for f in distributed.as_completed(futures):
             f.result()
             bar.update(weights[index[f.key]])
-        results: list[R] = client.gather(futures)
-        return results
+        results: list[tuple[R, list[_Warning]]] = client.gather(futures)
+        return _reissue(results)
     except BaseException:
         client.cancel(futures)
         raise
