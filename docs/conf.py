@@ -15,14 +15,17 @@ from __future__ import annotations
 import hashlib
 import inspect
 import os
-import re
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import gravpy
 
 DOCS = Path(__file__).resolve().parent
+sys.path.insert(0, str(DOCS))
+import gravpy_sphinx  # noqa: E402  (beside this file)
+
 GENERATED = DOCS / "_generated"
 
 project = "gravpy"
@@ -65,36 +68,15 @@ numpydoc_xref_param_type = False
 nitpicky = False
 
 
-_LITERAL = re.compile(r"(``.*?``)")
+def setup(app: Any) -> None:
+    """Register the site's hooks (docs/gravpy_sphinx.py): the docstring hook (numpydoc runs
+    first, then this), the ``gravpy-page`` role it writes, and the API table's summaries."""
+    from sphinx.ext import autosummary
 
-
-def _escape_bars(line: str) -> str:
-    """Escape ``|`` outside inline literals: the docstrings write moduli as |Gamma|, which
-    reStructuredText would read as substitution references."""
-    stripped = line.strip()
-    table_row = stripped.startswith("|") and stripped.endswith("|") and " | " in stripped
-    if table_row or stripped.startswith(("| ", "+-", "+=", ">>>", "...")):
-        return line  # grid tables, line blocks and doctests keep their bars
-    parts = _LITERAL.split(line)
-    return "".join(part if i % 2 else part.replace("|", "\\|") for i, part in enumerate(parts))
-
-
-def _process_docstring(app: object, what: str, name: str, obj: object, options: object,
-                       lines: list[str]) -> None:
-    literal = False
-    for i, line in enumerate(lines):
-        stripped = line.strip()
-        if literal and stripped and not line.startswith((" ", "\t")):
-            literal = False
-        if not literal:
-            lines[i] = _escape_bars(line)
-        if stripped.endswith("::"):
-            literal = True
-
-
-def setup(app: object) -> None:
-    """Register the docstring hook (numpydoc runs first, then this)."""
-    app.connect("autodoc-process-docstring", _process_docstring, priority=600)  # type: ignore[attr-defined]
+    app.connect("autodoc-process-docstring", gravpy_sphinx.process_docstring, priority=600)
+    app.add_role(gravpy_sphinx.ROLE, gravpy_sphinx.page_role)
+    # autosummary has no option for its summary rule; it calls this module-level function.
+    autosummary.extract_summary = gravpy_sphinx.summary
 
 
 def _public(module: object) -> list[str]:

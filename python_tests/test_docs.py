@@ -303,3 +303,85 @@ def test_docstring_examples_run(module: str) -> None:
 
     result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
     assert result.failed == 0 and result.attempted > 0
+
+
+# --- the site (issue 23, item 11) ---------------------------------------------------------------
+
+#: ``pip install gravpy`` or ``pip install "gravpy[extra]"``: from the package index, where
+#: ``gravpy`` is an unrelated project, this fetches a stranger's code.
+_FROM_THE_INDEX = re.compile(r"pip\s+install\s+[\"']?gravpy\b")
+
+
+def _reader_texts() -> dict[str, str]:
+    """What a reader or a user's terminal sees: the README, the site's pages and every file of
+    the package (docstrings and messages)."""
+    files = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")),
+             *sorted((ROOT / "python" / "gravpy").rglob("*.py"))]
+    return {str(f.relative_to(ROOT)): f.read_text(encoding="utf-8") for f in files}
+
+
+def test_no_text_tells_readers_to_install_gravpy_from_the_package_index() -> None:
+    bad = {name: m.group(0) for name, text in _reader_texts().items()
+           if (m := _FROM_THE_INDEX.search(text)) is not None}
+    assert bad == {}
+
+
+def test_the_site_says_how_to_install_and_why_not_by_name() -> None:
+    text = (ROOT / "docs" / "index.md").read_text(encoding="utf-8")
+    install = text.split("## Install", 1)[1].split("\n## ", 1)[0]
+    assert "unrelated project" in install
+    assert "pip install ." in install and ".whl" in install
+
+
+def test_missing_extra_hints_name_packages_or_a_checkout() -> None:
+    from gravpy._optional import EXTRAS, INSTALL, install_hint
+
+    assert set(INSTALL) == set(EXTRAS)
+    for extra, modules in EXTRAS.items():
+        hint = install_hint(extra)
+        assert not _FROM_THE_INDEX.search(hint), hint
+        assert f'pip install ".[{extra}]"' in hint and modules[0].split(".")[0] in INSTALL[extra], hint
+
+
+def _site_hooks() -> Any:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("gravpy_sphinx", ROOT / "docs" / "gravpy_sphinx.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_api_summaries_are_the_whole_numpydoc_summary() -> None:
+    """autosummary's own rule stopped at the first ". ": "The paper's setup: Table S1 and Sec."."""
+    hooks = _site_hooks()
+    doc = inspect.getdoc(gravpy.paper_setup)
+    assert doc is not None
+    first = " ".join(line.strip() for line in doc.split("\n\n", 1)[0].splitlines())
+    assert "Sec. 3" in first
+    assert hooks.summary(["", *doc.splitlines()]) == first
+    assert hooks.summary(["Draw it.", "Also this::", "", "    code"]) == "Draw it. Also this."
+    for name in gravpy.__all__:
+        text = inspect.getdoc(getattr(gravpy, name))
+        if text and callable(getattr(gravpy, name)):
+            assert "\n" not in hooks.summary(text.splitlines()), name
+
+
+def test_docstring_citations_of_the_site_become_links() -> None:
+    hooks = _site_hooks()
+    pages = hooks.site_pages()
+    assert {"design", "guide", "setup-file"} <= pages
+    role = hooks.ROLE
+    assert hooks.link_pages("the frame (docs/design.md#conventions).", pages) == \
+        f"the frame (:{role}:`docs/design.md#conventions`)."
+    assert hooks.link_pages("see ``docs/guide.md`` and x", pages) == f"see :{role}:`docs/guide.md` and x"
+    for kept in ("``f(docs/design.md)``", "python/docs/design.md", "docs/design.md.bak",
+                 ">>> open('docs/design.md')", "README.md", "docs/nowhere.md#x"):
+        assert hooks.link_pages(kept, pages) == kept, kept
+    # Every citation with an anchor that the package's docstrings make names a heading.
+    for name, text in _reader_texts().items():
+        for m in re.finditer(r"docs/([\w-]+)\.md#([\w-]+)", text):
+            if m.group(1) in pages:
+                assert m.group(2) in hooks.anchors(ROOT / "docs" / f"{m.group(1)}.md"), (name, m.group(0))

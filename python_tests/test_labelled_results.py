@@ -273,7 +273,7 @@ def test_without_xarray_to_xarray_gives_the_hint(result: gravpy.SweepResult, mon
     _hide(monkeypatch, "xarray")
     with pytest.raises(MissingDependencyError) as info:
         result.to_xarray()
-    assert str(info.value) == 'to_xarray() needs xarray: pip install "gravpy[xarray]"'
+    assert str(info.value) == 'to_xarray() needs xarray: pip install xarray (in a gravpy checkout: pip install ".[xarray]")'
     assert isinstance(info.value, ImportError) and info.value.extra == "xarray"
     result.to_dataframe()  # pandas alone is enough for a DataFrame
 
@@ -338,7 +338,7 @@ def test_cli_without_xarray_is_one_line_exit_2_before_any_work(tmp_path: Path) -
     # 400 distances at the default resolution would take minutes: the check comes first.
     p = _gravpy("table2", "--d0-count", "400", "--out", "t.nc", cwd=tmp_path, hide="xarray")
     assert (p.returncode, p.stdout) == (2, "")
-    assert p.stderr == 'gravpy: error: NetCDF output needs xarray: pip install "gravpy[xarray]"\n'
+    assert p.stderr == 'gravpy: error: NetCDF output needs xarray: pip install xarray (in a gravpy checkout: pip install ".[xarray]")\n'
     assert not list(tmp_path.iterdir())
 
 

@@ -18,8 +18,8 @@ from gravpy.cli import main
 sys.exit(main(sys.argv[2:]))
 """
 
-FIGURES_HINT = 'gravpy: error: figures need matplotlib: pip install "gravpy[plot]"'
-DASK_HINT = 'gravpy: error: dask schedulers need dask.distributed: pip install "gravpy[distributed]"'
+FIGURES_HINT = 'gravpy: error: figures need matplotlib: pip install matplotlib (in a gravpy checkout: pip install ".[plot]")'
+DASK_HINT = 'gravpy: error: dask schedulers need dask.distributed: pip install "dask[distributed]" (in a gravpy checkout: pip install ".[distributed]")'
 
 
 def _run(hidden: str, *args: str) -> subprocess.CompletedProcess[str]:
@@ -53,4 +53,4 @@ def test_the_api_raises_import_error_with_the_hint() -> None:
               "try:\n    plots.spectrum_figure(max_harmonic=4)\n"
               "except ImportError as e:\n    print(e)\n")
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
-    assert r.stdout.strip() == 'figures need matplotlib: pip install "gravpy[plot]"', (r.stdout, r.stderr)
+    assert r.stdout.strip() == 'figures need matplotlib: pip install matplotlib (in a gravpy checkout: pip install ".[plot]")', (r.stdout, r.stderr)

@@ -15,7 +15,7 @@ from gravpy._optional import EXTRAS, MissingDependencyError, check, require
 
 ROOT = Path(__file__).resolve().parent.parent
 
-FIGURES_HINT = 'figures need matplotlib: pip install "gravpy[plot]"'
+FIGURES_HINT = 'figures need matplotlib: pip install matplotlib (in a gravpy checkout: pip install ".[plot]")'
 
 
 def _hide(monkeypatch: pytest.MonkeyPatch, *modules: str) -> None:
@@ -51,7 +51,7 @@ def test_submodule_and_package_name(monkeypatch: pytest.MonkeyPatch) -> None:
     _hide(monkeypatch, "distributed")
     with pytest.raises(MissingDependencyError) as info:
         check("distributed", extra="distributed", what="dask schedulers", package="dask.distributed")
-    assert str(info.value) == 'dask schedulers need dask.distributed: pip install "gravpy[distributed]"'
+    assert str(info.value) == 'dask schedulers need dask.distributed: pip install "dask[distributed]" (in a gravpy checkout: pip install ".[distributed]")'
     _hide(monkeypatch, "matplotlib")
     with pytest.raises(MissingDependencyError, match="figures need matplotlib.pyplot"):
         require("matplotlib.pyplot", extra="plot", what="figures")
@@ -134,4 +134,4 @@ def test_plot_without_matplotlib_is_one_line_exit_2_before_any_work(figure: str,
 def test_scheduler_without_dask_is_one_line_exit_2(tmp_path: Path) -> None:
     p = _cli(_NO_DASK, "uncertainty", "--samples", "8", "--scheduler", "tcp://127.0.0.1:1", cwd=tmp_path)
     assert p.returncode == 2
-    assert p.stderr == 'gravpy: error: dask schedulers need dask.distributed: pip install "gravpy[distributed]"\n'
+    assert p.stderr == 'gravpy: error: dask schedulers need dask.distributed: pip install "dask[distributed]" (in a gravpy checkout: pip install ".[distributed]")\n'

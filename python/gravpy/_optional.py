@@ -7,8 +7,12 @@ schedulers need dask.distributed (the ``distributed`` extra), and labelled resul
 calls :func:`require` (to import it) or :func:`check` (to fail before any work starts, without
 paying for the import), and a missing package becomes a :class:`MissingDependencyError`, an
 :class:`ImportError` whose message is the install hint, e.g.
-``figures need matplotlib: pip install "gravpy[plot]"``. The command line prints it as
-``gravpy: error: ...`` and exits with status 2.
+``figures need matplotlib: pip install matplotlib (in a gravpy checkout: pip install ".[plot]")``.
+The command line prints it as ``gravpy: error: ...`` and exits with status 2.
+
+The hint names the packages themselves, not ``pip install plot`` (``pip install ".[plot]"`` in a checkout): on the package
+index, ``gravpy`` is an unrelated project, which that command would fetch wherever this
+gravpy is not the one installed (see "Install" in docs/index.md).
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ import importlib.util
 from types import ModuleType
 from typing import Optional
 
-__all__ = ["EXTRAS", "MissingDependencyError", "check", "require"]
+__all__ = ["EXTRAS", "INSTALL", "MissingDependencyError", "check", "install_hint", "require"]
 
 #: The extras of the ``gravpy`` distribution and the top-level modules each one provides
 #: (the tests check this against ``pyproject.toml``).
@@ -30,20 +34,34 @@ EXTRAS: dict[str, tuple[str, ...]] = {
 }
 
 
+#: What ``pip install`` takes to bring each extra's packages without naming ``gravpy``.
+INSTALL: dict[str, str] = {
+    "plot": "matplotlib",
+    "distributed": '"dask[distributed]"',
+    "xarray": "xarray",
+    "pandas": "pandas",
+}
+
+
+def install_hint(extra: str) -> str:
+    """The command that installs an extra's packages, and the one for a gravpy checkout."""
+    return f'pip install {INSTALL[extra]} (in a gravpy checkout: pip install ".[{extra}]")'
+
+
 class MissingDependencyError(ImportError):
     """An optional dependency is not installed; the message says which extra brings it.
 
     Attributes
     ----------
     extra : str
-        The extra of ``gravpy`` that installs it (``pip install "gravpy[extra]"``).
+        The extra of gravpy that installs it (``pip install ".[extra]"`` in a checkout).
     """
 
     def __init__(self, module: str, *, extra: str, what: str, package: Optional[str] = None,
                  verb: str = "need") -> None:
         self.extra = extra
         super().__init__(
-            f'{what} {verb} {package or module}: pip install "gravpy[{extra}]"', name=module
+            f"{what} {verb} {package or module}: {install_hint(extra)}", name=module
         )
 
 

@@ -87,7 +87,7 @@ class ConvergenceStudy(List[ConvergenceRow]):
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+            An ImportError with the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
         """
         from .labelled import convergence_dataset
 
@@ -106,7 +106,7 @@ class ConvergenceStudy(List[ConvergenceRow]):
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+            An ImportError with the hint ``pip install pandas`` (``pip install ".[pandas]"`` in a checkout) when pandas is missing.
         """
         from .labelled import convergence_dataset_attrs, dataframe
 

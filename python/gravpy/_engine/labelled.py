@@ -3,8 +3,8 @@ their install hint, the provenance as NetCDF-storable attributes, complex variab
 real parts for NetCDF, and the datasets of the engine's own results (sweeps, convergence
 studies). The analysis results build theirs in :mod:`gravpy.analysis.labelled`.
 
-xarray and pandas are optional extras (``pip install "gravpy[xarray]"``, ``"gravpy[pandas]"``);
-they are imported here, inside the functions, so that ``import gravpy`` never pays for them.
+xarray and pandas are optional extras (``pip install xarray``, ``pip install pandas``; in a
+gravpy checkout ``pip install ".[xarray]"``, ``".[pandas]"``); they are imported here, inside the functions, so that ``import gravpy`` never pays for them.
 """
 
 from __future__ import annotations
@@ -48,13 +48,13 @@ COMPLEX_PART = "complex_part"
 
 def xarray_module() -> Any:
     """``import xarray``, or a :class:`~gravpy._optional.MissingDependencyError` with the hint
-    ``to_xarray() needs xarray: pip install "gravpy[xarray]"``."""
+    ``to_xarray() needs xarray: pip install xarray (in a gravpy checkout: pip install ".[xarray]")``."""
     return require("xarray", extra="xarray", what="to_xarray()", verb="needs")
 
 
 def pandas_module() -> Any:
     """``import pandas``, or a :class:`~gravpy._optional.MissingDependencyError` with the hint
-    ``to_dataframe() needs pandas: pip install "gravpy[pandas]"``."""
+    ``to_dataframe() needs pandas: pip install pandas (in a gravpy checkout: pip install ".[pandas]")``."""
     return require("pandas", extra="pandas", what="to_dataframe()", verb="needs")
 
 

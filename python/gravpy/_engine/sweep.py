@@ -182,7 +182,7 @@ class SweepResult:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+            An ImportError with the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
         """
         from . import labelled
 
@@ -204,7 +204,7 @@ class SweepResult:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+            An ImportError with the hint ``pip install pandas`` (``pip install ".[pandas]"`` in a checkout) when pandas is missing.
         """
         from . import labelled
 

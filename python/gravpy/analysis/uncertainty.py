@@ -372,7 +372,7 @@ class UncertaintyResult:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            With the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+            With the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
         """
         from . import labelled
 

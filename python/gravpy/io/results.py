@@ -187,7 +187,7 @@ def write_netcdf(path: PathLike, dataset: Any, *, command: Optional[str] = None,
     gravpy.errors.OutputFileError
         ``path PATH: cannot write it (reason)``; the previous file, if any, is intact.
     gravpy._optional.MissingDependencyError
-        An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+        An ImportError with the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
     """
     xr = require("xarray", extra="xarray", what="NetCDF output", verb="needs")
     if not isinstance(dataset, xr.Dataset):

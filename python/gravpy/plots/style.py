@@ -120,7 +120,7 @@ def new_figure(width: float, height: float) -> "Figure":
     """A figure rendered by Agg, outside pyplot (no global state, no display).
 
     Every figure starts here, so a missing matplotlib is reported here: an ``ImportError``
-    whose message is the install hint (``pip install "gravpy[plot]"``).
+    whose message is the install hint (``pip install plot`` (``pip install ".[plot]"`` in a checkout)).
     """
     matplotlib = require_matplotlib()
     from matplotlib.figure import Figure
