@@ -9,6 +9,7 @@ axes all differ in length, so that a mislabelled coordinate or a transposed dime
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -280,7 +281,8 @@ def test_without_xarray_to_xarray_gives_the_hint(result: gravpy.SweepResult, mon
 
 def test_without_pandas_to_dataframe_gives_the_hint(result: gravpy.SweepResult, monkeypatch: pytest.MonkeyPatch) -> None:
     _hide(monkeypatch, "pandas")
-    with pytest.raises(MissingDependencyError, match=r'^to_dataframe\(\) needs pandas: pip install "gravpy\[pandas\]"$'):
+    with pytest.raises(MissingDependencyError, match=re.escape(
+            'to_dataframe() needs pandas: pip install pandas (in a gravpy checkout: pip install ".[pandas]")')):
         result.to_dataframe()
 
 

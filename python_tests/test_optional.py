@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import textwrap
@@ -43,7 +44,7 @@ def test_missing_module_gives_the_install_hint(monkeypatch: pytest.MonkeyPatch) 
     assert isinstance(info.value, MissingDependencyError)
     assert info.value.name == "matplotlib" and info.value.extra == "plot"
     assert isinstance(info.value.__cause__, ImportError)  # the original error is kept
-    with pytest.raises(MissingDependencyError, match=r'^figures need matplotlib: pip install "gravpy\[plot\]"$'):
+    with pytest.raises(MissingDependencyError, match=f"^{re.escape(FIGURES_HINT)}$"):
         check("matplotlib", extra="plot", what="figures")
 
 
