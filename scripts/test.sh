@@ -3,7 +3,8 @@
 #
 # What it installs: into the Python that runs it (python3 on PATH; use a virtual environment
 # if you do not want that), the gravpy wheel it builds and the test and docs requirements
-# (pytest, pytest-xdist, hypothesis, mypy, matplotlib, dask, xarray, pandas, sphinx, myst-parser, numpydoc);
+# (pytest, pytest-xdist, hypothesis, mypy, matplotlib, dask, xarray, pandas, sphinx, myst-parser, numpydoc)
+# at the versions pinned in scripts/test-constraints.txt (GRAVPY_TEST_CONSTRAINTS= : unpinned);
 # under target/, the packaging tools (target/dist-tools) and a throw-away environment for the
 # installed-wheel check (target/wheel-venv). Nothing is installed with cargo install, and no
 # nightly compiler flag is used. Each stage prints its name and how long it took.
@@ -106,7 +107,10 @@ await dist
 wheel="$(ls "$dist"/gravpy-*.whl)"
 
 stage "install the wheel with its test and docs requirements into $(command -v python3)"
-python3 -m pip install --quiet --disable-pip-version-check "$wheel[test,docs]"
+# At pinned versions: a new mypy, numpy or pytest on the package index must not change the
+# verdict of the same commit (scripts/test-constraints.txt says how to update them).
+constraints="${GRAVPY_TEST_CONSTRAINTS-scripts/test-constraints.txt}"
+python3 -m pip install --quiet --disable-pip-version-check ${constraints:+-c "$constraints"} "$wheel[test,docs]"
 # The same version may already be installed: make sure the tests run this build.
 python3 -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$wheel"
 
