@@ -35,6 +35,7 @@ from .._engine.limits import MAX_D0_COUNT, MAX_GAMMA_GRID, check_count, sized_co
 from .budget import PAPER_SYSTEMATICS, Systematics
 from .criteria import COVERAGE_K
 from .fits import fit_power_law, interpolate_phase
+from .measurement_checks import check_finite, check_ranges, label_of
 from .._engine.resolution import Resolution
 from .sdof import SdofFit, SweepData, fit_sdof, synthetic_sweep
 from .._engine.setups import Setup, paper_setup
@@ -66,20 +67,6 @@ __all__ = [
 
 Interpolation = Literal["local", "global", "exact"]
 
-#: The largest value each measured quantity may have, with its unit: orders of magnitude
-#: above any resonant detector (the paper's: v_b0 ~ 3e-8 m/s, Q ~ 4.5e4, f0 ~ 43 Hz), and low
-#: enough that Eq. 2 and the relative uncertainties stay finite in floating point (a value of
-#: 1e308 made every product inf and the whole campaign's G NaN).
-MEASUREMENT_MAXIMA: dict[str, tuple[float, str]] = {
-    "d0": (1e7, "m"),
-    "amplitude": (1.0, "m/s"),
-    "q": (1e12, ""),
-    "f0_hz": (1e6, "Hz"),
-    "amplitude_su": (1.0, "m/s"),
-    "q_su": (1e12, ""),
-    "f0_hz_su": (1e6, "Hz"),
-    "d0_su": (1.0, "m"),
-}
 
 
 
@@ -114,9 +101,9 @@ class Measurement:
     ------
     ValueError
         :class:`~gravpy.errors.OutOfRangeError` for a value that is not finite, not > 0
-        (``d0``, ``amplitude``, ``q``, ``f0_hz``) or < 0 (their uncertainties, ``d0_su``), or
-        above its bound in :data:`MEASUREMENT_MAXIMA` (e.g. ``amplitude`` at most 1 m/s,
-        ``f0_hz`` at most 1e6 Hz).
+        (``d0``, ``amplitude``, ``q``, ``f0_hz``) or < 0 (their uncertainties, ``d0_su``),
+        or above its bound (``MEASUREMENT_MAXIMA`` of
+        :mod:`gravpy.analysis.measurement_checks`: e.g. ``amplitude`` at most 1 m/s).
     """
 
     config: str
@@ -139,20 +126,7 @@ class Measurement:
         if isinstance(self.harmonic, bool) or int(self.harmonic) != self.harmonic or self.harmonic < 1:
             raise OutOfRangeError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
         object.__setattr__(self, "harmonic", int(self.harmonic))
-        positive = ("d0", "amplitude", "q", "f0_hz")
-        non_negative = ("amplitude_su", "q_su", "f0_hz_su", "d0_su")
-        for name in positive + non_negative + ("phase_deg",):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be a finite number")
-        for name in positive + non_negative:
-            value, (high, unit) = getattr(self, name), MEASUREMENT_MAXIMA[name]
-            low_ok, low = (value > 0, "> 0") if name in positive else (value >= 0, ">= 0")
-            if not (low_ok and value <= high):
-                raise OutOfRangeError(
-                    f"{name} = {value:.6g} is not allowed: it must be {low} and at most {high:g}"
-                    + (f" {unit}" if unit else "")
-                )
+        check_ranges(self)
         if not -1.0 <= self.amplitude_q_corr <= 1.0:
             raise OutOfRangeError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
 
@@ -445,18 +419,6 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
     return grid
 
 
-def _label(m: Measurement) -> str:
-    return f" ({m.label})" if m.label else ""
-
-
-def _check_finite(what: str, values: dict[str, float], hint: str) -> None:
-    """Raise :class:`~gravpy.errors.NumericalError` naming ``what`` and the first of
-    ``values`` that is not a finite number."""
-    for name, value in values.items():
-        if not math.isfinite(value):
-            raise NumericalError(f"{what}: {name} is {value:.6g}, not a finite number; {hint}")
-
-
 @checked
 def estimate_g(
     measurements: Sequence[Measurement],
@@ -534,7 +496,7 @@ def estimate_g(
         # Each measurement's numbers stay finite (the field ranges keep them so, but a tiny
         # amplitude or Q can still overflow a ratio): a non-finite one would make the whole
         # campaign's G NaN.
-        _check_finite(f"measurement {len(values) + 1}{_label(m)}", {
+        check_finite(f"measurement {len(values) + 1}{label_of(m)}", {
             "G": abs(g_c), "its relative statistical uncertainty": statistical,
             "its relative systematic uncertainty": systematic,
         }, "check its amplitude, q, f0_hz and their uncertainties")
@@ -547,12 +509,6 @@ def estimate_g(
     sigma = np.array([v.statistical for v in values]) * g
     if np.any(sigma <= 0):
         raise OutOfRangeError("every measurement needs a statistical uncertainty > 0 (amplitude_su, q_su)")
-    if not np.all(np.isfinite(1.0 / sigma**2)):
-        i = int(np.argmin(np.isfinite(1.0 / sigma**2)))
-        raise NumericalError(
-            f"measurement {i + 1}{_label(values[i].measurement)}: its statistical uncertainty of G, "
-            f"{sigma[i]:.6g}, is too small to weight in floating point; check amplitude_su and q_su"
-        )
     w = 1.0 / sigma**2
     mean = float(np.sum(w * g) / np.sum(w))
     stat = float(1.0 / math.sqrt(np.sum(w)))
@@ -564,7 +520,7 @@ def estimate_g(
     chi2 = float(np.sum(w * (g - mean) ** 2)) / dof if dof > 0 else float("nan")
     spread = float(np.std(g, ddof=1) / mean) if g.size > 1 else float("nan")
     # The result itself, whatever the cause: never "G = nan" with success.
-    _check_finite(f"the estimate from {g.size} measurements", {
+    check_finite(f"the estimate from {g.size} measurements", {
         "G": mean, "its statistical uncertainty": stat, "its systematic uncertainty": systematic,
     }, "check the measurements' amplitude, q, f0_hz and their uncertainties")
     return GEstimate(
