@@ -103,3 +103,19 @@ def warn_in_worker(message: str) -> str:
     for _ in range(2):
         warnings.warn(message, UserWarning)
     return message
+
+
+class UnpicklableWarning(UserWarning):
+    """A warning whose state does not pickle (it carries a lambda)."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text)
+        self.callback = lambda: text
+
+
+def warn_unpicklably(message: str) -> str:
+    """Warn with an :class:`UnpicklableWarning`, then return ``message``."""
+    import warnings
+
+    warnings.warn(UnpicklableWarning(message))
+    return message

@@ -19,7 +19,7 @@ from gravpy._engine.caller_warnings import NumericalAccuracyWarning
 from gravpy._engine.sweep import chunked_sweep
 from gravpy.analysis.uncertainty import model_uncertainty
 
-from _support import COARSE, forced_in_worker, warn_in_worker
+from _support import COARSE, UnpicklableWarning, forced_in_worker, warn_in_worker, warn_unpicklably
 
 SWEEP_FIELDS = ("coefficient", "gamma", "velocity", "force_amplitude", "force_phase",
                 "static_force", "bar_coefficients", "d0")
@@ -252,3 +252,17 @@ def test_warnings_of_worker_processes_go_through_the_callers_filters(
         warnings.simplefilter("ignore")
         executors.map_chunks(warn_in_worker, ["ignored chunk"], executor=spawned_pool)
     assert "chunk" not in capfd.readouterr().err
+
+
+def test_worker_warnings_show_once_per_call_and_travel_even_unpicklable(
+        spawned_pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """Under the "default" action a warning that every chunk raises shows once, as it would
+    locally; a warning that cannot be pickled arrives as its text, not as a failed chunk."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        executors.map_chunks(warn_in_worker, ["same"] * 3, executor=spawned_pool)
+    assert [str(w.message) for w in caught] == ["same"]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert executors.map_chunks(warn_unpicklably, ["odd"], executor=spawned_pool) == ["odd"]
+    assert [(w.category, str(w.message)) for w in caught] == [(UnpicklableWarning, "odd")]

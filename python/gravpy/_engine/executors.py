@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import pickle
 import time
 import warnings
 from typing import TYPE_CHECKING, Any, Callable, Generic, Optional, Sequence, TypeVar, Union
@@ -137,8 +138,8 @@ def map_chunks(
         bar.close()
 
 
-#: A warning recorded in a worker: (message, category, filename, lineno).
-_Warning = tuple[Warning, type[Warning], str, int]
+#: A warning recorded in a worker: (message or its text, category, filename, lineno).
+_Warning = tuple[Union[Warning, str], type[Warning], str, int]
 
 
 class _Chunk(Generic[T, R]):
@@ -170,20 +171,43 @@ class _Chunk(Generic[T, R]):
                 warnings.simplefilter("always")  # the caller's filters decide
                 value = self.fn(chunk)
         out: list[_Warning] = []
+        seen: set[tuple[str, type[Warning], str, int]] = set()
         for w in caught:
-            item = (w.message if isinstance(w.message, Warning) else w.category(str(w.message)),
-                    w.category, w.filename, w.lineno)
-            # A warning raised on every sample of a chunk travels once.
-            if all((str(o[0]), o[1], o[2], o[3]) != (str(item[0]), *item[1:]) for o in out):
-                out.append(item)
+            message, category = _picklable(w.message, w.category)
+            key = (str(message), category, w.filename, w.lineno)
+            if key not in seen:  # a warning raised on every sample of a chunk travels once
+                seen.add(key)
+                out.append((message, category, w.filename, w.lineno))
         return value, out
 
 
+def _picklable(message: Union[Warning, str],
+               category: type[Warning]) -> tuple[Union[Warning, str], type[Warning]]:
+    """The warning and its category, as they can travel: a warning whose state does not
+    pickle goes as its text (the caller's ``warn_explicit`` builds it of its category again),
+    a category that does not pickle (a local class) as UserWarning. Otherwise the whole chunk
+    would fail to return."""
+    if not _pickles(category):
+        return str(message), UserWarning
+    return (message if _pickles(message) else str(message)), category
+
+
+def _pickles(value: object) -> bool:
+    try:
+        pickle.dumps(value)
+    except Exception:  # whatever a foreign __reduce__ raises
+        return False
+    return True
+
+
 def _reissue(parts: list[tuple[R, list[_Warning]]]) -> list[R]:
-    """The chunks' values; their workers' warnings issued here, in chunk order."""
+    """The chunks' values; their workers' warnings issued here, in chunk order. One registry
+    for the call: under the "default" action a warning every chunk raised shows once, as it
+    would have had the chunks run here."""
+    registry: dict[Any, Any] = {}
     for _, caught in parts:
         for message, category, filename, lineno in caught:
-            warnings.warn_explicit(message, category, filename, lineno)
+            warnings.warn_explicit(message, category, filename, lineno, registry=registry)
     return [value for value, _ in parts]
 
 
