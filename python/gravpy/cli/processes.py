@@ -77,6 +77,10 @@ def _release_semaphores() -> None:
 
 
 def _on_ending_signal(signum: int, frame: Optional[FrameType]) -> None:
+    # The pool's manager thread finds its workers gone and may raise while this process
+    # exits (seen under load: half a traceback of "Exception in thread Thread-1"): the command
+    # is ending, so that thread's exception is not printed.
+    threading.excepthook = _quiet_manager_thread
     stop_workers()
     _release_semaphores()
     sys.stderr.flush()
