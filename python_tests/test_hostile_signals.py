@@ -102,10 +102,16 @@ def force_uncertainty() -> tuple[str, ...]:
     return (FORCE_OPTION,) if _supported(FORCE_OPTION, "uncertainty") else ()
 
 
+def _nohup() -> None:
+    """As ``nohup`` starts a command: SIGHUP ignored (and SIGINT at the default)."""
+    reset_sigint()
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+
 class Child:
     """A long job in its own session with SIGINT at the default; output to files."""
 
-    def __init__(self, argv: list[str], *, stderr_terminal: bool = False) -> None:
+    def __init__(self, argv: list[str], *, stderr_terminal: bool = False, nohup: bool = False) -> None:
         self.out: IO[bytes] = tempfile.TemporaryFile()
         self.err: IO[bytes] = tempfile.TemporaryFile()
         self.master: Optional[int] = None
@@ -115,7 +121,7 @@ class Child:
             stderr = slave
         self.process = subprocess.Popen(
             argv, stdin=subprocess.DEVNULL, stdout=self.out, stderr=stderr, env=child_env(),
-            preexec_fn=reset_sigint, start_new_session=True,
+            preexec_fn=_nohup if nohup else reset_sigint, start_new_session=True,
         )
         if stderr_terminal:
             os.close(slave)
@@ -308,6 +314,15 @@ def test_uncertainty_workers_end_with_the_main_process_however_it_ends(case: str
     if sig != signal.SIGKILL:
         # The tracker prints its warning as it exits: it has exited now.
         assert "leaked" not in c.stderr() and "Traceback" not in c.stderr(), c.text()
+
+
+def test_a_hang_up_that_nohup_ignores_stays_ignored(child_factory: Any, force_uncertainty: tuple[str, ...]) -> None:
+    """`nohup gravpy ...`: the command's handler of SIGHUP does not undo the ignored one."""
+    c = child_factory(_gravpy(*UNCERTAINTY, *force_uncertainty), nohup=True)
+    c.wait_busy(cpu=0.5, workers=2)
+    assert c.signal(signal.SIGHUP, limit=2 * SIGNAL_LATENCY) == float("inf"), c.text()
+    workers = [pid for pid, _ in _alive(c.pgid) if pid != c.process.pid]
+    assert len(workers) >= 2, _alive(c.pgid)
 
 
 # --- the API ------------------------------------------------------------------------------------

@@ -90,7 +90,7 @@ def _on_ending_signal(signum: int, frame: Optional[FrameType]) -> None:
 
 def install_sigterm_handler() -> Any:
     """SIGTERM and SIGHUP end the command and its workers (main thread only; elsewhere a
-    no-op).
+    no-op). A SIGHUP that is ignored (``nohup``) is left so.
 
     Returns
     -------
@@ -99,6 +99,9 @@ def install_sigterm_handler() -> Any:
     previous = {}
     try:
         for sig in ENDING_SIGNALS:
+            # An ignored hang-up stays ignored: `nohup gravpy ...` keeps running.
+            if sig != signal.SIGTERM and signal.getsignal(sig) == signal.SIG_IGN:
+                continue
             previous[sig] = signal.signal(sig, _on_ending_signal)
     except ValueError:  # not the main thread (gravpy.cli.main called from a thread)
         return None
