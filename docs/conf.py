@@ -74,6 +74,7 @@ def setup(app: Any) -> None:
     from sphinx.ext import autosummary
 
     app.connect("autodoc-process-docstring", gravpy_sphinx.process_docstring, priority=600)
+    app.connect("builder-inited", gravpy_sphinx.remember_builder)
     app.add_role(gravpy_sphinx.ROLE, gravpy_sphinx.page_role)
     # autosummary has no option for its summary rule; it calls this module-level function.
     autosummary.extract_summary = gravpy_sphinx.summary

@@ -28,6 +28,9 @@ _LITERAL = re.compile(r"(``.*?``)")
 _PAGE = re.compile(r"(?<![\w/.-])docs/([\w-]+)\.md(#[\w-]+)?(?![\w/.-])")
 _WHOLE_LITERAL = re.compile(r"``(docs/[\w-]+\.md(?:#[\w-]+)?)``")
 ROLE = "gravpy-page"
+#: The builder of the running build (:func:`remember_builder`), which turns a page into a URI
+#: relative to the page that links it.
+_BUILD: dict[str, Any] = {}
 
 
 def _load_anchor_rule() -> Callable[[Path], frozenset[str]]:
@@ -95,6 +98,11 @@ def process_docstring(app: Any, what: str, name: str, obj: object, options: obje
             literal = True
 
 
+def remember_builder(app: Any) -> None:
+    """builder-inited: keep the builder for :func:`page_role` (``env.app`` is deprecated)."""
+    _BUILD["builder"] = app.builder
+
+
 def page_role(name: str, rawtext: str, text: str, lineno: int, inliner: Any,
               options: Any = None, content: Any = None) -> tuple[list[Any], list[Any]]:
     """``:gravpy-page:`docs/design.md#conventions```: a link to the page (and heading) of
@@ -109,7 +117,7 @@ def page_role(name: str, rawtext: str, text: str, lineno: int, inliner: Any,
         problems.append(inliner.reporter.warning(f"{text}: no such page of the site", line=lineno))
     elif anchor and anchor not in anchors(DOCS / f"{page}.md"):
         problems.append(inliner.reporter.warning(f"{text}: {path} has no heading #{anchor}", line=lineno))
-    uri = env.app.builder.get_relative_uri(env.docname, page) + (f"#{anchor}" if anchor else "")
+    uri = _BUILD["builder"].get_relative_uri(env.docname, page) + (f"#{anchor}" if anchor else "")
     node = nodes.reference(rawtext, "", nodes.literal(text, text), refuri=uri, internal=True)
     return [node], problems
 
