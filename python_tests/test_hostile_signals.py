@@ -102,10 +102,16 @@ def force_uncertainty() -> tuple[str, ...]:
     return (FORCE_OPTION,) if _supported(FORCE_OPTION, "uncertainty") else ()
 
 
+def _nohup() -> None:
+    """As ``nohup`` starts a command: SIGHUP ignored (and SIGINT at the default)."""
+    reset_sigint()
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+
 class Child:
     """A long job in its own session with SIGINT at the default; output to files."""
 
-    def __init__(self, argv: list[str], *, stderr_terminal: bool = False) -> None:
+    def __init__(self, argv: list[str], *, stderr_terminal: bool = False, nohup: bool = False) -> None:
         self.out: IO[bytes] = tempfile.TemporaryFile()
         self.err: IO[bytes] = tempfile.TemporaryFile()
         self.master: Optional[int] = None
@@ -115,7 +121,7 @@ class Child:
             stderr = slave
         self.process = subprocess.Popen(
             argv, stdin=subprocess.DEVNULL, stdout=self.out, stderr=stderr, env=child_env(),
-            preexec_fn=reset_sigint, start_new_session=True,
+            preexec_fn=_nohup if nohup else reset_sigint, start_new_session=True,
         )
         if stderr_terminal:
             os.close(slave)
@@ -160,10 +166,10 @@ class Child:
             time.sleep(0.005)
         return float("inf")
 
-    def survivors(self) -> list[tuple[int, str]]:
-        """What is left of the group after GROUP_GRACE."""
+    def survivors(self, grace: float = GROUP_GRACE) -> list[tuple[int, str]]:
+        """What is left of the group after ``grace`` seconds (at once when nothing is)."""
         start = time.perf_counter()
-        while time.perf_counter() - start < GROUP_GRACE:
+        while time.perf_counter() - start < grace:
             left = _alive(self.pgid)
             if not left:
                 return []
@@ -276,6 +282,47 @@ def test_a_signal_to_uncertainty_workers_ends_the_whole_group(case: str, child_f
         assert "Traceback" not in c.stderr(), c.text()
     left = c.survivors()
     assert left == [], f"still running {GROUP_GRACE} s after the main process ended: {left}"
+
+
+#: How long the orphaned workers and the resource tracker may take to go once the main
+#: process has ended, on a loaded machine (polled: the test ends as soon as they are gone).
+ORPHAN_GRACE = 30.0
+
+#: Ways the main process ends with its workers busy (issue 23, item 3): a hang-up (its
+#: terminal closed) and SIGTERM are handled, and end the workers with no "leaked semaphore"
+#: warning from the resource tracker; SIGKILL runs nothing in it, so its workers must see
+#: their parent go by themselves.
+PARENT_ENDINGS = {
+    "sighup-to-the-main-process": signal.SIGHUP,
+    "sigterm-to-the-main-process": signal.SIGTERM,
+    "sigkill-to-the-main-process": signal.SIGKILL,
+}
+
+
+@pytest.mark.parametrize("case", list(PARENT_ENDINGS))
+def test_uncertainty_workers_end_with_the_main_process_however_it_ends(case: str, child_factory: Any, force_uncertainty: tuple[str, ...]) -> None:
+    sig = PARENT_ENDINGS[case]
+    c = child_factory(_gravpy(*UNCERTAINTY, *force_uncertainty))
+    c.wait_busy(cpu=0.5, workers=2)
+    latency = c.signal(sig, limit=ORPHAN_GRACE)
+    assert latency < ORPHAN_GRACE, c.text()
+    if sig != signal.SIGKILL:
+        assert latency < SIGNAL_LATENCY, f"{latency:.2f} s: {c.text()}"
+        assert c.process.returncode == 128 + sig, c.text()
+    left = c.survivors(ORPHAN_GRACE)
+    assert left == [], f"still running {ORPHAN_GRACE} s after the main process ended: {left}"
+    if sig != signal.SIGKILL:
+        # The tracker prints its warning as it exits: it has exited now.
+        assert "leaked" not in c.stderr() and "Traceback" not in c.stderr(), c.text()
+
+
+def test_a_hang_up_that_nohup_ignores_stays_ignored(child_factory: Any, force_uncertainty: tuple[str, ...]) -> None:
+    """`nohup gravpy ...`: the command's handler of SIGHUP does not undo the ignored one."""
+    c = child_factory(_gravpy(*UNCERTAINTY, *force_uncertainty), nohup=True)
+    c.wait_busy(cpu=0.5, workers=2)
+    assert c.signal(signal.SIGHUP, limit=2 * SIGNAL_LATENCY) == float("inf"), c.text()
+    workers = [pid for pid, _ in _alive(c.pgid) if pid != c.process.pid]
+    assert len(workers) >= 2, _alive(c.pgid)
 
 
 # --- the API ------------------------------------------------------------------------------------

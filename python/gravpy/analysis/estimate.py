@@ -35,6 +35,7 @@ from .._engine.limits import MAX_D0_COUNT, MAX_GAMMA_GRID, check_count, sized_co
 from .budget import PAPER_SYSTEMATICS, Systematics
 from .criteria import COVERAGE_K
 from .fits import fit_power_law, interpolate_phase
+from .measurement_checks import check_finite, check_ranges, label_of
 from .._engine.resolution import Resolution
 from .sdof import SdofFit, SweepData, fit_sdof, synthetic_sweep
 from .._engine.setups import Setup, paper_setup
@@ -68,6 +69,7 @@ Interpolation = Literal["local", "global", "exact"]
 
 
 
+
 @dataclass(frozen=True)
 class Measurement:
     """One measurement: the SDOF fit of a sweep at a configuration, harmonic and distance.
@@ -94,6 +96,14 @@ class Measurement:
         Correlation coefficient of the fitted amplitude and Q (0 when unknown).
     label : str
         A free-form name.
+
+    Raises
+    ------
+    ValueError
+        :class:`~gravpy.errors.OutOfRangeError` for a value that is not finite, not > 0
+        (``d0``, ``amplitude``, ``q``, ``f0_hz``) or < 0 (their uncertainties, ``d0_su``),
+        or above its bound (``MEASUREMENT_MAXIMA`` of
+        :mod:`gravpy.analysis.measurement_checks`: e.g. ``amplitude`` at most 1 m/s).
     """
 
     config: str
@@ -116,18 +126,7 @@ class Measurement:
         if isinstance(self.harmonic, bool) or int(self.harmonic) != self.harmonic or self.harmonic < 1:
             raise OutOfRangeError(f"harmonic = {self.harmonic!r} is not allowed: it must be an integer >= 1")
         object.__setattr__(self, "harmonic", int(self.harmonic))
-        positive = ("d0", "amplitude", "q", "f0_hz")
-        non_negative = ("amplitude_su", "q_su", "f0_hz_su", "d0_su")
-        for name in positive + non_negative + ("phase_deg",):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be a finite number")
-        for name in positive:
-            if getattr(self, name) <= 0:
-                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be > 0")
-        for name in non_negative:
-            if getattr(self, name) < 0:
-                raise OutOfRangeError(f"{name} = {getattr(self, name)!r} is not allowed: it must be >= 0")
+        check_ranges(self)
         if not -1.0 <= self.amplitude_q_corr <= 1.0:
             raise OutOfRangeError(f"amplitude_q_corr = {self.amplitude_q_corr!r} is not allowed: it must be in [-1, 1]")
 
@@ -357,7 +356,7 @@ class GEstimate:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[xarray]"`` when xarray is missing.
+            An ImportError with the hint ``pip install xarray`` (``pip install ".[xarray]"`` in a checkout) when xarray is missing.
         """
         from . import labelled
 
@@ -376,7 +375,7 @@ class GEstimate:
         Raises
         ------
         gravpy._optional.MissingDependencyError
-            An ImportError with the hint ``pip install "gravpy[pandas]"`` when pandas is missing.
+            An ImportError with the hint ``pip install pandas`` (``pip install ".[pandas]"`` in a checkout) when pandas is missing.
         """
         from . import labelled
 
@@ -413,7 +412,11 @@ def default_grid(d0: Sequence[float], interpolation: Interpolation = "local") ->
             f"distances would have {count} distances, over the cap of {MAX_GAMMA_GRID}; check "
             "the d0 column (m), pass grid= or use interpolation='exact'"
         )
-    return np.round(start + step * np.arange(count), 12)
+    # float64 throughout (numpy 2.4's stubs type a Python float times an integer arange as
+    # float16).
+    steps: FloatArray = np.arange(count, dtype=np.float64)
+    grid: FloatArray = np.round(start + step * steps, 12)
+    return grid
 
 
 @checked
@@ -470,7 +473,7 @@ def estimate_g(
         resolution=resolution, interpolation=interpolation, threads=threads, progress=progress,
     )
     sy = systematics
-    values = []
+    values: list[GValue] = []
     for m in measurements:
         gamma, a = model.at(m.config, m.harmonic, m.d0)
         if not (abs(gamma) > 0 and math.isfinite(abs(gamma))):
@@ -490,6 +493,13 @@ def estimate_g(
             + (sy.lockin * sy.vibrometer_factor) ** 2 + (a * sy.distance / m.d0) ** 2
             + sy.crosstalk**2 + _gamma_su_lookup(gamma_rel_su, m.config, m.harmonic, m.d0) ** 2
         )
+        # Each measurement's numbers stay finite (the field ranges keep them so, but a tiny
+        # amplitude or Q can still overflow a ratio): a non-finite one would make the whole
+        # campaign's G NaN.
+        check_finite(f"measurement {len(values) + 1}{label_of(m)}", {
+            "G": abs(g_c), "its relative statistical uncertainty": statistical,
+            "its relative systematic uncertainty": systematic,
+        }, "check its amplitude, q, f0_hz and their uncertainties")
         values.append(GValue(
             measurement=m, gamma=gamma, exponent=a, g_complex=complex(g_c), g=abs(g_c),
             phase_difference_deg=math.degrees(np.angle(g_c)),
@@ -509,6 +519,10 @@ def estimate_g(
     dof = g.size - 1
     chi2 = float(np.sum(w * (g - mean) ** 2)) / dof if dof > 0 else float("nan")
     spread = float(np.std(g, ddof=1) / mean) if g.size > 1 else float("nan")
+    # The result itself, whatever the cause: never "G = nan" with success.
+    check_finite(f"the estimate from {g.size} measurements", {
+        "G": mean, "its statistical uncertainty": stat, "its systematic uncertainty": systematic,
+    }, "check the measurements' amplitude, q, f0_hz and their uncertainties")
     return GEstimate(
         g=mean, statistical=stat, systematic=systematic, combined=math.hypot(stat, systematic),
         k=k, chi2_reduced=chi2, relative_spread=spread, values=tuple(values),
