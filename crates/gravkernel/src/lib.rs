@@ -116,14 +116,17 @@ pub mod setup;
 ///   [`KernelPath`](low_level::KernelPath), and [`modal_sum_reference`](low_level::modal_sum_reference)
 ///   is the plain double loop the paths are tested against.
 /// - [`cached_pool_sizes`](low_level::cached_pool_sizes) shows the pools
-///   [`with_threads`] keeps (feature `parallel`).
+///   [`with_threads`] keeps, and [`live_pool_threads`](low_level::live_pool_threads) how many
+///   of their threads (and of evicted pools' not yet joined) run (feature `parallel`).
 pub mod low_level {
     pub use crate::kernel::{
         field_over_g, modal_sum, modal_sum_reference, modal_sum_with, KernelPath, PackedNodes,
         LANES,
     };
     #[cfg(feature = "parallel")]
-    pub use crate::parallel::{cached_pool_sizes, CACHED_POOLS, CACHED_POOL_THREADS};
+    pub use crate::parallel::{
+        cached_pool_sizes, live_pool_threads, CACHED_POOLS, CACHED_POOL_THREADS,
+    };
 }
 
 pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};

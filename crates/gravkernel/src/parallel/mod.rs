@@ -12,7 +12,7 @@ mod pools;
 use crate::error::Result;
 pub use crate::limits::MAX_THREADS;
 #[cfg(feature = "parallel")]
-pub use pools::{cached_pool_sizes, CACHED_POOLS, CACHED_POOL_THREADS};
+pub use pools::{cached_pool_sizes, live_pool_threads, CACHED_POOLS, CACHED_POOL_THREADS};
 
 /// Runs `work` on a pool of `threads` threads (`None`: one per core). Results never depend on
 /// the thread count: work is split into independent tasks whose sums are each computed in a
@@ -21,7 +21,9 @@ pub use pools::{cached_pool_sizes, CACHED_POOLS, CACHED_POOL_THREADS};
 /// At most [`CACHED_POOLS`] pools (and [`CACHED_POOL_THREADS`] threads) are kept, so that
 /// calls with many different thread counts do not leave thousands of threads behind; a pool
 /// still in use when it is evicted lives until its call ends. An evicted pool's threads are
-/// joined by whoever drops its last reference (outside the cache's lock).
+/// joined by whoever drops its last reference (outside the cache's lock): when that returns,
+/// their work has ended ([`live_pool_threads`] no longer counts them), though the OS may list
+/// them for a moment more, until the kernel has reaped them.
 ///
 /// Pools are cached per process id: a child made by `fork` (e.g. multiprocessing's default
 /// start method on Linux) inherits the parent's pools without their threads, and would wait

@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result};
 use rayon::ThreadPool;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
@@ -9,6 +10,27 @@ use std::thread::JoinHandle;
 pub const CACHED_POOLS: usize = 4;
 /// Threads kept in cached pools at most; least recently used pools beyond it are dropped.
 pub const CACHED_POOL_THREADS: usize = 512;
+
+/// Threads of cached or evicted pools whose work has not ended: counted in before a thread is
+/// spawned and out when its rayon loop has returned (also by a panic), so that it reads the
+/// same whatever the load. The OS may list a thread a little longer: the kernel reaps it
+/// moments after it has been joined.
+static LIVE_POOL_THREADS: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts one pool thread out of [`LIVE_POOL_THREADS`] when dropped, at the thread's end.
+struct CountedOut;
+
+impl Drop for CountedOut {
+    fn drop(&mut self) {
+        LIVE_POOL_THREADS.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Threads of this crate's pools that are still running their work (see
+/// [`LIVE_POOL_THREADS`]): after an eviction has returned, exactly those of the cached pools.
+pub fn live_pool_threads() -> usize {
+    LIVE_POOL_THREADS.load(Ordering::SeqCst)
+}
 
 /// A rayon pool that waits for its threads to end when it is dropped. rayon's own drop only
 /// asks them to end, so a caller cycling through many thread counts would see the threads of
@@ -33,7 +55,13 @@ impl JoinedPool {
                 if let Some(size) = thread.stack_size() {
                     b = b.stack_size(size);
                 }
-                let handle = b.spawn(|| thread.run())?;
+                LIVE_POOL_THREADS.fetch_add(1, Ordering::SeqCst);
+                let counted = CountedOut;
+                // A failed spawn drops the closure, and with it counts the thread out.
+                let handle = b.spawn(move || {
+                    let _counted = counted;
+                    thread.run()
+                })?;
                 lock(&record).push(handle);
                 Ok(())
             })
