@@ -22,6 +22,12 @@ pub const MAX_HARMONICS: usize = MAX_ANGLES / 2;
 pub const MAX_GRID_RESPONSES: usize = 10_000_000;
 /// Most point masses per body (a bar's rule, a cylinder's rule or a list of points).
 pub const MAX_BODY_POINTS: usize = 5_000_000;
+/// Fewest point masses of one hole of a cylinder, whatever the rule (one radial cell of at
+/// least 4 Gauss points, at least 16 azimuthal steps, at least one height point).
+pub const MIN_HOLE_POINTS: usize = 4 * 16;
+/// Most holes of one cylinder: more could never fit in [`MAX_BODY_POINTS`] (each hole is at
+/// least [`MIN_HOLE_POINTS`] point masses), and the bound keeps the holes' checks short.
+pub const MAX_HOLES: usize = MAX_BODY_POINTS / MIN_HOLE_POINTS;
 /// Most detector nodes.
 pub const MAX_DETECTOR_NODES: usize = 5_000_000;
 /// Most point-pair interactions per bar and distance (bar points x detector nodes x angle
@@ -104,6 +110,46 @@ impl Budget {
 /// Checks that a count lies in `lo..=hi` (an [`Error::OutOfRange`] naming `field` otherwise).
 pub fn check_count(field: &str, value: usize, lo: usize, hi: usize) -> Result<()> {
     crate::error::check_count(field, value, lo, hi)
+}
+
+/// Refuses a body of `points` point masses (every one it creates: a cylinder's holes
+/// included) over [`MAX_BODY_POINTS`]; `body` names it (`bodies[0]`).
+pub fn check_body_points(body: &str, points: usize) -> Result<()> {
+    if points > MAX_BODY_POINTS {
+        return Err(Error::TooLarge {
+            what: body.into(),
+            estimate: format!("{points} point masses (holes included)"),
+            limit: format!(
+                "{MAX_BODY_POINTS} (a memory cap, which force does not lift); lower \
+                 resolution.body or the number of holes"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Refuses a body of `points` point masses whose interactions with `nodes` detector nodes at
+/// `angles` angles, per distance, exceed [`MAX_INTERACTIONS_PER_DISTANCE`].
+pub fn check_body_interactions(
+    body: &str,
+    points: usize,
+    nodes: usize,
+    angles: usize,
+) -> Result<()> {
+    let interactions = points as f64 * nodes as f64 * angles as f64;
+    if interactions > MAX_INTERACTIONS_PER_DISTANCE {
+        return Err(Error::TooLarge {
+            what: body.into(),
+            estimate: format!(
+                "{interactions:.2e} interactions per distance ({points} point masses x {nodes} \
+                 detector nodes x {angles} angles)"
+            ),
+            limit: format!(
+                "{MAX_INTERACTIONS_PER_DISTANCE:.0e} (hours of work, which force does not lift)"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Refuses a rotor count above [`MAX_ROTORS`], naming `bars`.

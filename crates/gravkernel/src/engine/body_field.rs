@@ -94,25 +94,34 @@ pub fn body_field_limited(
         FieldSource::Bar(bar) if resolution.bar_model != BarModel::Points => Some(bar),
         _ => None,
     };
+    // Zero cells would give a field of exactly zero, a huge rule an abort on allocation
+    // (issue 23, item 1): the rule is checked, then the cost counted, before any point mass
+    // is made.
+    resolution.validate()?;
     // A bare body is named `body`, not by the index of a setup it is not in.
     match source {
         FieldSource::Bar(bar) => bar.validate_as("body")?,
-        FieldSource::Body(body) => body.validate_as("body")?,
+        FieldSource::Body(body) => body.validate_as_cancellable("body", cancel)?,
     }
+    let sources = match (source, closed_form) {
+        (_, Some(_)) => super::sweep::CLOSED_FORM_COST,
+        (FieldSource::Bar(_), None) => resolution.bar.points(),
+        (FieldSource::Body(body), None) => {
+            let count = body.point_count(&resolution.body);
+            crate::limits::check_body_points("body", count)?;
+            count
+        }
+    };
+    let per_point = sources.max(1);
+    limits.budget.check(
+        points.len() as f64 * per_point as f64,
+        &format!("{} point(s) x {per_point} source(s)", points.len()),
+    )?;
     let cloud = match (source, closed_form) {
         (_, Some(_)) => PointCloud::default(),
         (FieldSource::Bar(bar), None) => bar.point_cloud(&resolution.bar),
         (FieldSource::Body(body), None) => body.point_cloud(&resolution.body),
     };
-    let per_point = if closed_form.is_some() {
-        super::sweep::CLOSED_FORM_COST
-    } else {
-        cloud.len().max(1)
-    };
-    limits.budget.check(
-        (points.len() * per_point) as f64,
-        &format!("{} point(s) x {per_point} source(s)", points.len()),
-    )?;
     let mut placed = PointCloud::default();
     cloud.place_into(angle, Vector3::from(centre), &mut placed);
     // The scale the rounding of a difference of coordinates is relative to.

@@ -39,7 +39,7 @@ pub struct ResponseGrid {
 }
 
 impl SweepGrid {
-    /// Parses each configuration name for `setup`, then checks that each harmonic lies from 1
+    /// Validates `setup`, parses each configuration name for it, then checks that each harmonic lies from 1
     /// to below the Nyquist harmonic `resolution.angles / 2`, the counts and the grid's size
     /// against their caps ([`crate::limits`]), and that every rotor clears the detector at each
     /// distance, in that order; errors name the configuration, `harmonic`, `harmonics` or `d0`.
@@ -50,6 +50,7 @@ impl SweepGrid {
         harmonics: &[usize],
         distances: &[f64],
     ) -> Result<Self> {
+        setup.validate()?;
         let configurations = configurations
             .iter()
             .map(|c| Configuration::parse(c, setup))

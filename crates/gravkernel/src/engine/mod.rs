@@ -32,6 +32,8 @@ pub use response::{
 pub use sweep::{max_harmonic, Engine, Sweep, TASK_INTERACTIONS};
 
 #[cfg(test)]
+mod hostile_tests;
+#[cfg(test)]
 mod limits_tests;
 #[cfg(test)]
 mod tests;

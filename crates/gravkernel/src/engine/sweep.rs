@@ -123,6 +123,17 @@ impl Engine {
     ) -> Result<Self> {
         setup.validate()?;
         resolution.validate()?;
+        // Every point mass a rotor creates, a cylinder's holes included, against the caps,
+        // counted before any is built (issue 23, item 2).
+        for k in setup.bars.len()..setup.rotor_count() {
+            let (body, points) = (
+                setup.rotor_label(k),
+                setup.point_count(k, &resolution.bar, &resolution.body),
+            );
+            crate::limits::check_body_points(&body, points)?;
+            let nodes = resolution.detector_nodes();
+            crate::limits::check_body_interactions(&body, points, nodes, resolution.angles)?;
+        }
         let clouds: Vec<PointCloud> = (0..setup.rotor_count())
             .map(|k| setup.point_cloud(k, &resolution.bar, &resolution.body))
             .collect();
@@ -424,13 +435,15 @@ impl Engine {
 impl Sweep {
     /// A sweep from coefficients computed elsewhere (e.g. one distance's
     /// [`Engine::bar_coefficients`]), for the rotors of `setup`. Refuses shapes that do not
-    /// fit: one row per distance, one series per rotor, `angles / 2 + 1` harmonics each.
+    /// fit: one row per distance, one series per rotor, `angles / 2 + 1` harmonics each, and
+    /// a setup that [`Setup::validate`] refuses (a G < 0 would flip every response).
     pub fn new(
         setup: Setup,
         distances: Vec<f64>,
         coefficients: Vec<Vec<Vec<Complex64>>>,
         angles: usize,
     ) -> Result<Self> {
+        setup.validate()?;
         let invalid = |field: &str, reason: String| Error::Invalid {
             field: field.into(),
             reason,

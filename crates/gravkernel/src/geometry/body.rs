@@ -5,6 +5,7 @@ use super::cloud::PointCloud;
 use super::cylinder::{Cylinder, Hole};
 use crate::error::{check_finite, Result};
 use crate::numerics::BodyRule;
+use std::sync::atomic::AtomicBool;
 
 /// Shapes of general transmitter bodies (issue 4).
 #[derive(Debug, Clone, PartialEq)]
@@ -71,18 +72,29 @@ pub struct Body {
 impl Body {
     /// Checks the fields; errors name `bodies[index].<field>`.
     pub fn validate(&self, index: usize) -> Result<()> {
-        self.validate_as(&format!("bodies[{index}]"))
+        self.validate_cancellable(index, &AtomicBool::new(false))
+    }
+
+    /// As [`Body::validate`], stopping with [`Error::Interrupted`](crate::Error) soon after
+    /// `cancel` is set (the check of many holes takes a while).
+    pub fn validate_cancellable(&self, index: usize, cancel: &AtomicBool) -> Result<()> {
+        self.validate_as_cancellable(&format!("bodies[{index}]"), cancel)
     }
 
     /// Checks the fields; errors name `<name>.<field>` (`body` for a body outside a setup).
     pub fn validate_as(&self, name: &str) -> Result<()> {
+        self.validate_as_cancellable(name, &AtomicBool::new(false))
+    }
+
+    /// As [`Body::validate_as`], stopping soon after `cancel` is set.
+    pub fn validate_as_cancellable(&self, name: &str, cancel: &AtomicBool) -> Result<()> {
         let f = |field: &str| format!("{name}.{field}");
         check_finite(&f("x"), self.x, "m")?;
         check_finite(&f("y"), self.y, "m")?;
         check_finite(&f("z"), self.z, "m")?;
         check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")?;
         match self.shape.kind() {
-            Kind::Cylinder(cylinder) => cylinder.validate_as(name),
+            Kind::Cylinder(cylinder) => cylinder.validate_as(name, cancel),
             Kind::Points(cloud) => cloud.validate_as_body(f),
         }
     }
@@ -107,6 +119,15 @@ impl Body {
                         (lo.min(*z), hi.max(*z))
                     })
             }
+        }
+    }
+
+    /// Point masses of [`Body::point_cloud`] under `rule`, holes included, counted without
+    /// building them, so that caps are checked before anything is allocated.
+    pub fn point_count(&self, rule: &BodyRule) -> usize {
+        match self.shape.kind() {
+            Kind::Cylinder(cylinder) => cylinder.point_count(rule),
+            Kind::Points(cloud) => cloud.len(),
         }
     }
 

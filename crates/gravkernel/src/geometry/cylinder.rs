@@ -2,8 +2,11 @@
 //! their split into point masses.
 
 use super::cloud::PointCloud;
+use super::hole_overlap;
 use crate::error::{check_finite, check_positive, Error, Result};
+use crate::limits::{MAX_BODY_POINTS, MAX_HOLES, MIN_HOLE_POINTS};
 use crate::numerics::{AxisRule, BodyRule};
+use std::sync::atomic::AtomicBool;
 
 /// A cylindrical hole through a disc, parallel to its axis, empty or filled with another
 /// material (the rotors of Newtonian calibrators).
@@ -31,7 +34,9 @@ pub(super) struct Cylinder<'a> {
 
 impl Cylinder<'_> {
     /// Checks the disc and its holes; errors name `<name>.<field>` (`bodies[i]` in a setup).
-    pub fn validate_as(&self, name: &str) -> Result<()> {
+    /// The overlap check of many holes stops with [`Error::Interrupted`] soon after `cancel`
+    /// is set.
+    pub fn validate_as(&self, name: &str, cancel: &AtomicBool) -> Result<()> {
         let Cylinder {
             radius,
             inner_radius,
@@ -50,26 +55,18 @@ impl Cylinder<'_> {
                 allowed: format!("finite, >= 0 and below the radius {radius} m"),
             });
         }
+        if holes.len() > MAX_HOLES {
+            return Err(Error::OutOfRange {
+                field: f("holes"),
+                value: holes.len() as f64,
+                allowed: format!(
+                    "at most {MAX_HOLES} holes (each is at least {MIN_HOLE_POINTS} point masses, \
+                     and a body at most {MAX_BODY_POINTS})"
+                ),
+            });
+        }
         for (h, hole) in holes.iter().enumerate() {
             let g = |field: &str| format!("{name}.holes[{h}].{field}");
-            // Overlapping holes would remove the shared material twice.
-            for (e, other) in holes.iter().enumerate().take(h) {
-                let (a, b) = (hole.angle, other.angle);
-                let gap = (hole.distance * a.cos() - other.distance * b.cos())
-                    .hypot(hole.distance * a.sin() - other.distance * b.sin())
-                    - hole.radius
-                    - other.radius;
-                if gap < 0.0 {
-                    return Err(Error::OutOfRange {
-                        field: g("distance"),
-                        value: hole.distance,
-                        allowed: format!(
-                            "such that hole {h} does not overlap hole {e} (they overlap by {:.6} m)",
-                            -gap
-                        ),
-                    });
-                }
-            }
             check_positive(&g("radius"), hole.radius, "m")?;
             check_finite(&g("angle_deg"), hole.angle, "deg")?;
             if !(hole.fill_density.is_finite() && hole.fill_density >= 0.0) {
@@ -92,7 +89,28 @@ impl Cylinder<'_> {
                 });
             }
         }
+        // Overlapping holes would remove the shared material twice.
+        if let Some((h, e, gap)) = hole_overlap::first_overlap(holes, *radius, cancel)? {
+            return Err(Error::OutOfRange {
+                field: format!("{name}.holes[{h}].distance"),
+                value: holes[h].distance,
+                allowed: format!(
+                    "such that hole {h} does not overlap hole {e} (they overlap by {:.6} m)",
+                    -gap
+                ),
+            });
+        }
         Ok(())
+    }
+
+    /// Point masses of [`Cylinder::point_cloud`] under `rule`, its holes included, counted
+    /// without building them (saturating: the count is compared with a cap).
+    pub fn point_count(&self, rule: &BodyRule) -> usize {
+        ring_point_count(rule).saturating_add(
+            self.holes
+                .len()
+                .saturating_mul(ring_point_count(&hole_rule(rule))),
+        )
     }
 
     /// The disc as point masses in its own frame: the full annulus, then each hole as a
@@ -116,6 +134,7 @@ impl Cylinder<'_> {
             0.0,
             rule,
         );
+        let hole_rule = hole_rule(rule);
         for hole in holes {
             let centre = [
                 hole.distance * hole.angle.cos(),
@@ -123,11 +142,6 @@ impl Cylinder<'_> {
             ];
             // A hole is the disc minus its material plus the fill: a cylinder of
             // (fill - disc) density, negative for an empty hole.
-            let hole_rule = BodyRule {
-                radial: AxisRule::new(1, rule.radial.order.max(4)),
-                azimuthal: (rule.azimuthal / 4).max(16),
-                height: rule.height,
-            };
             ring_points(
                 &mut cloud,
                 centre,
@@ -141,6 +155,26 @@ impl Cylinder<'_> {
         }
         cloud
     }
+}
+
+/// The rule of each hole: one radial cell of at least 4 points, a quarter of the disc's
+/// azimuthal steps (at least 16), the disc's height rule. So a hole is at least
+/// [`MIN_HOLE_POINTS`] point masses.
+fn hole_rule(rule: &BodyRule) -> BodyRule {
+    BodyRule {
+        radial: AxisRule::new(1, rule.radial.order.max(4)),
+        azimuthal: (rule.azimuthal / 4).max(16),
+        height: rule.height,
+    }
+}
+
+/// Points of one annulus under `rule` (saturating: the count is compared with a cap).
+fn ring_point_count(rule: &BodyRule) -> usize {
+    rule.radial
+        .cells
+        .saturating_mul(rule.radial.order)
+        .saturating_mul(rule.azimuthal.max(1))
+        .saturating_mul(rule.height.cells.saturating_mul(rule.height.order))
 }
 
 /// Adds the points of an annulus (inner..outer radius, `height`, `density`) centred at

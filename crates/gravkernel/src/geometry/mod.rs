@@ -9,6 +9,7 @@ pub mod bar;
 pub mod body;
 pub mod cloud;
 pub mod cylinder;
+mod hole_overlap;
 pub mod prism;
 pub mod rod;
 

@@ -6,6 +6,7 @@ use super::spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec};
 use crate::detector::FreeFreeBeam;
 use crate::error::{Error, Result};
 use crate::geometry::{Bar, Body, BodyShape, Hole, PointCloud};
+use std::sync::atomic::AtomicBool;
 
 impl BarSpec {
     /// The bar this table describes (degrees to radians); not yet validated.
@@ -146,6 +147,12 @@ impl BodySpec {
 impl SetupSpec {
     /// Turns the spec into a validated [`Setup`].
     pub fn build(&self) -> Result<Setup> {
+        self.build_cancellable(&AtomicBool::new(false))
+    }
+
+    /// As [`SetupSpec::build`], stopping with [`Error::Interrupted`] soon after `cancel` is
+    /// set (see [`Setup::validate_cancellable`]).
+    pub fn build_cancellable(&self, cancel: &AtomicBool) -> Result<Setup> {
         let d = &self.detector;
         let bending_stiffness = match (d.bending_stiffness, d.youngs_modulus) {
             (Some(ei), None) => ei,
@@ -184,7 +191,7 @@ impl SetupSpec {
             gravitational_constant: self.gravitational_constant.unwrap_or(G_CODATA_2018),
             misalignment: self.misalignment_deg.to_radians(),
         };
-        setup.validate()?;
+        setup.validate_cancellable(cancel)?;
         Ok(setup)
     }
 

@@ -111,6 +111,14 @@ impl Setup {
         }
     }
 
+    /// Point masses of [`Setup::point_cloud`], counted without building them.
+    pub fn point_count(&self, index: usize, bar_rule: &BarRule, body_rule: &BodyRule) -> usize {
+        match self.body(index) {
+            Some(b) => b.point_count(body_rule),
+            None => bar_rule.points(),
+        }
+    }
+
     /// True when a half turn maps rotor `index` onto itself.
     pub fn is_half_turn_symmetric(&self, index: usize, body_rule: &BodyRule) -> bool {
         match self.body(index) {

@@ -3,10 +3,17 @@
 
 use super::experiment::Setup;
 use crate::error::{check_finite, check_positive, Error, Result};
+use std::sync::atomic::AtomicBool;
 
 impl Setup {
     /// Checks every field and that no two bars' swept volumes overlap.
     pub fn validate(&self) -> Result<()> {
+        self.validate_cancellable(&AtomicBool::new(false))
+    }
+
+    /// As [`Setup::validate`], stopping with [`Error::Interrupted`] soon after `cancel` is set
+    /// (checking a body of many holes takes a while).
+    pub fn validate_cancellable(&self, cancel: &AtomicBool) -> Result<()> {
         self.detector.validate()?;
         check_positive(
             "gravitational_constant",
@@ -35,7 +42,7 @@ impl Setup {
             bar.validate(i)?;
         }
         for (i, body) in self.bodies.iter().enumerate() {
-            body.validate(i)?;
+            body.validate_cancellable(i, cancel)?;
         }
         // Two rotors collide when their swept cylinders overlap in xy and in z.
         for i in 0..self.rotor_count() {
