@@ -90,7 +90,8 @@ impl Cylinder<'_> {
             }
         }
         // Overlapping holes would remove the shared material twice.
-        if let Some((h, e, gap)) = hole_overlap::first_overlap(holes, *radius, cancel)? {
+        if let Some(overlap) = hole_overlap::first_overlap(holes, *radius, cancel)? {
+            let (h, e, gap) = (overlap.later, overlap.earlier, overlap.gap);
             return Err(Error::OutOfRange {
                 field: format!("{name}.holes[{h}].distance"),
                 value: holes[h].distance,

@@ -22,15 +22,26 @@ const HOLES_PER_POLL: usize = 256;
 /// inside i64 (a hole 2^-60 of the disc's size is far below any rule's resolution anyway).
 const DEEPEST_LEVEL_BELOW_DISC: i32 = 60;
 
-/// The first overlapping pair `(later, earlier)` of `holes` (indices into it, `later >
-/// earlier`) with their gap (negative), or `None`. The holes must have finite, positive radii
+/// Two holes that overlap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Overlap {
+    /// Index of the later hole.
+    pub later: usize,
+    /// Index of the earlier hole, below `later`.
+    pub earlier: usize,
+    /// Gap between their rims (negative), m.
+    pub gap: f64,
+}
+
+/// The first overlapping pair of `holes`, as the pairwise loop over (later, earlier) met it,
+/// or `None`. The holes must have finite, positive radii
 /// and finite centres inside a disc of radius `disc_radius` (checked before). Stops with
 /// [`Error::Interrupted`] soon after `cancel` is set.
 pub(super) fn first_overlap(
     holes: &[Hole],
     disc_radius: f64,
     cancel: &AtomicBool,
-) -> Result<Option<(usize, usize, f64)>> {
+) -> Result<Option<Overlap>> {
     search(holes, disc_radius, cancel).map(|(first, _)| first)
 }
 
@@ -39,7 +50,7 @@ fn search(
     holes: &[Hole],
     disc_radius: f64,
     cancel: &AtomicBool,
-) -> Result<(Option<(usize, usize, f64)>, usize)> {
+) -> Result<(Option<Overlap>, usize)> {
     let shallowest = disc_radius.log2().floor() as i32 - DEEPEST_LEVEL_BELOW_DISC;
     let level_of = |r: f64| (r.log2().floor() as i32).max(shallowest);
     let centre = |h: &Hole| [h.distance * h.angle.cos(), h.distance * h.angle.sin()];
@@ -68,7 +79,7 @@ fn search(
     };
     // Of all overlapping pairs, the one the pairwise loop named first: the smallest later
     // hole, then the smallest earlier one.
-    let mut first: Option<(usize, usize, f64)> = None;
+    let mut first: Option<Overlap> = None;
     let mut compared = 0;
     for (i, hole) in holes.iter().enumerate() {
         if i % HOLES_PER_POLL == 0 && cancel.load(Ordering::Relaxed) {
@@ -89,8 +100,13 @@ fn search(
                         compared += 1;
                         let g = gap(hole, &holes[j]);
                         if g < 0.0 {
-                            let pair = (i.max(j), i.min(j), g);
-                            if first.is_none_or(|f| (pair.0, pair.1) < (f.0, f.1)) {
+                            let pair = Overlap {
+                                later: i.max(j),
+                                earlier: i.min(j),
+                                gap: g,
+                            };
+                            let key = |o: &Overlap| (o.later, o.earlier);
+                            if first.is_none_or(|f| key(&pair) < key(&f)) {
                                 first = Some(pair);
                             }
                         }
@@ -130,7 +146,7 @@ mod tests {
     fn found(holes: &[Hole]) -> Option<(usize, usize)> {
         first_overlap(holes, 1.0, &AtomicBool::new(false))
             .unwrap()
-            .map(|(h, e, _)| (h, e))
+            .map(|o| (o.later, o.earlier))
     }
 
     #[test]
