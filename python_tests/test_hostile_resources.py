@@ -170,8 +170,29 @@ _BARS_20 = ("s = paper_setup(); b = s.bars[0]; import dataclasses; "
             "x=0.025 + 0.05 * i) for i in range({n})); t = Setup(detector=s.detector, bars=bars); "
             "sweep(t, 0.3, configs=['-'.join(['CW'] * {n})], harmonics=[2])")
 
+#: A setup whose one rotor is a disc of radius 0.1 m with {n} holes of radius 1e-4 m (120 to a
+#: ring, rings 0.3 mm apart: none overlap), 576 point masses each at the default resolution.
+_HOLED = ("s = paper_setup(); holes = tuple(Hole(radius=1e-4, distance=0.01 + 3e-4 * (i // 120), "
+          "angle_deg=3.0 * (i % 120)) for i in range({n})); c = Cylinder(radius=0.1, height=0.02, "
+          "density=7800.0, x=s.detector.length / 2, holes=holes); "
+          "t = Setup(detector=s.detector, bars=(), bodies=(c,)); ")
+
+#: A resolution whose cylinder rule is 100 000 radial points by 100 000 per ring.
+_HUGE_RULE = ("import dataclasses; r = dataclasses.replace(Resolution.default(), "
+              "body=BodyRule(radial=AxisRule(100000, 1), azimuthal=100000)); ")
+
 #: (statement, what the ValueError names). Each refusal must come within QUICK_SECONDS.
 API_REFUSED: dict[str, tuple[str, str]] = {
+    # Issue 23, item 1: the Rust body_field aborted on this rule.
+    "points/body-field-huge-rule": (
+        _HUGE_RULE + "body_field(Cylinder(radius=0.1, height=0.02, density=7800.0, x=0.0), "
+        "([0.5], [0.0], [0.0]), resolution=r)", "resolution.body"),
+    # Issue 23, item 2: 15 000 holes were 8.6e6 point masses, over the cap, and 260 s of work.
+    "points/rotor-series-15000-holes": (_HOLED.format(n=15000) + "rotor_series(0.3, setup=t)", "bodies[0]"),
+    "points/sweep-15000-holes": (
+        _HOLED.format(n=15000) + "sweep(t, 0.3, configs=['CW'], harmonics=[2])", "bodies[0]"),
+    "points/body-field-15000-holes": (
+        _HOLED.format(n=15000) + "body_field(c, ([0.5], [0.0], [0.0]))", "body"),
     "rotors/setup-20-bars": (_BARS_20.format(n=20), "bars"),
     "rotors/load-setup-12": ("load_setup('r12.toml').configuration_names()", "bars"),
     "rotors/from-toml-mixed": ("Setup.from_toml(open('r10-mixed.toml').read()).configuration_names()", "rotor"),

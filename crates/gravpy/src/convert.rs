@@ -1,14 +1,15 @@
 //! Reading setups and resolutions from Python dicts (same schema as the TOML file).
 
-use crate::errors::{conversion_error, errors_class, KernelError};
+use crate::errors::{conversion_error, errors_class, interruptible, KernelError};
 use gravkernel::{Resolution, Setup, SetupSpec};
 use pyo3::prelude::*;
 use pythonize::{depythonize, pythonize};
 
-/// A validated setup from its dict form.
+/// A validated setup from its dict form. Validated off the calling thread, watching for
+/// Ctrl-C: the checks of a body of many holes take a while.
 pub fn setup_from_py(spec: &Bound<'_, PyAny>) -> PyResult<Setup> {
-    let spec: SetupSpec = depythonize(spec).map_err(|e| conversion_error("setup", e))?;
-    Ok(spec.build().map_err(KernelError)?)
+    let parsed: SetupSpec = depythonize(spec).map_err(|e| conversion_error("setup", e))?;
+    interruptible(spec.py(), |cancel| parsed.build_cancellable(cancel))
 }
 
 /// A validated resolution from its dict form.
