@@ -189,8 +189,13 @@ API_REFUSED: dict[str, tuple[str, str]] = {
         "([0.5], [0.0], [0.0]), resolution=r)", "resolution.body"),
     # Issue 23, item 2: 15 000 holes were 8.6e6 point masses, over the cap, and 260 s of work.
     "points/rotor-series-15000-holes": (_HOLED.format(n=15000) + "rotor_series(0.3, setup=t)", "bodies[0]"),
+    # The sweep's own estimate counts them now (it counted bar points for every rotor); past
+    # it (force) the engine's cap on point masses refuses them.
     "points/sweep-15000-holes": (
-        _HOLED.format(n=15000) + "sweep(t, 0.3, configs=['CW'], harmonics=[2])", "bodies[0]"),
+        _HOLED.format(n=15000) + "sweep(t, 0.3, configs=['CW'], harmonics=[2])", "interactions"),
+    "points/sweep-15000-holes-forced": (
+        _HOLED.format(n=15000) + "sweep(t, 0.3, configs=['CW'], harmonics=[2], force=True)",
+        "bodies[0]"),
     "points/body-field-15000-holes": (
         _HOLED.format(n=15000) + "body_field(c, ([0.5], [0.0], [0.0]))", "body"),
     "rotors/setup-20-bars": (_BARS_20.format(n=20), "bars"),

@@ -9,7 +9,7 @@ mod errors;
 mod table2;
 
 use convert::{resolution_from_py, setup_from_py, to_py};
-use errors::{conversion_error, KernelError};
+use errors::{conversion_error, interruptible, KernelError};
 use gravkernel::engine::rotor_gravitational_wave_power;
 use gravkernel::{Resolution, Setup, SetupSpec};
 use pyo3::prelude::*;
@@ -26,7 +26,7 @@ fn paper_setup(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 #[pyfunction]
 fn parse_setup<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     let spec = SetupSpec::from_toml_str(text).map_err(KernelError)?;
-    spec.build().map_err(KernelError)?;
+    interruptible(py, |cancel| spec.build_cancellable(cancel))?;
     to_py(py, &spec)
 }
 
@@ -40,8 +40,21 @@ fn validate_setup(setup: &Bound<'_, PyAny>) -> PyResult<()> {
 #[pyfunction]
 fn setup_to_toml(setup: &Bound<'_, PyAny>) -> PyResult<String> {
     let spec: SetupSpec = depythonize(setup).map_err(|e| conversion_error("setup", e))?;
-    spec.build().map_err(KernelError)?;
+    interruptible(setup.py(), |cancel| spec.build_cancellable(cancel))?;
     Ok(spec.to_toml_string().map_err(KernelError)?)
+}
+
+/// Point masses of each rotor (bars first, then bodies) under `resolution`, a cylinder's
+/// holes included: what the engine holds against its caps and budget.
+#[pyfunction]
+fn rotor_point_counts(
+    setup: &Bound<'_, PyAny>,
+    resolution: &Bound<'_, PyAny>,
+) -> PyResult<Vec<usize>> {
+    let (setup, resolution) = (setup_from_py(setup)?, resolution_from_py(resolution)?);
+    Ok((0..setup.rotor_count())
+        .map(|k| setup.point_count(k, &resolution.bar, &resolution.body))
+        .collect())
 }
 
 /// Raises `ValueError` if any bar would hit the detector at `d0` (m).
@@ -171,6 +184,7 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_distance, m)?)?;
     m.add_function(wrap_pyfunction!(min_distances, m)?)?;
     m.add_function(wrap_pyfunction!(clearances, m)?)?;
+    m.add_function(wrap_pyfunction!(rotor_point_counts, m)?)?;
     m.add_function(wrap_pyfunction!(paper_resolution, m)?)?;
     m.add_function(wrap_pyfunction!(default_resolution, m)?)?;
     m.add_function(wrap_pyfunction!(validate_resolution, m)?)?;

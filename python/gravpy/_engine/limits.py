@@ -12,10 +12,12 @@ import contextvars
 import numbers
 from typing import TYPE_CHECKING, Any, Iterable, Iterator, Optional, Sized
 
+from .. import _gravpy
 from ..errors import OutOfRangeError, TooLargeError
 
 if TYPE_CHECKING:
     from .resolution import Resolution
+    from .setups import Setup
 
 __all__ = [
     "MAX_D0_COUNT",
@@ -82,16 +84,21 @@ def forced() -> bool:
     return bool(_FORCE.get())
 
 
-def check_cost(rotors: int, resolution: "Resolution", distances: int) -> None:
+def check_cost(setup: Optional["Setup"], resolution: "Resolution", distances: int) -> None:
     """Refuse a computation whose estimated cost is over the budget, unless forced.
 
     The estimate is the number of point-pair interactions: per distance, each rotor's points
-    times the detector's nodes times the angle samples (the kernel's work, paper Eq. 1
-    summed over the quadrature).
+    (a body's as the engine builds it, its holes included) times the detector's nodes times
+    the angle samples (the kernel's work, paper Eq. 1 summed over the quadrature). Without a
+    setup (one that is not a ``Setup`` is refused later), two bars are assumed.
     """
     if _FORCE.get():
         return
-    per_distance = max(rotors, 1) * resolution.bar_points * resolution.detector_nodes * resolution.angles
+    if setup is None:
+        points = 2 * resolution.bar_points
+    else:
+        points = sum(_gravpy.rotor_point_counts(setup.to_dict(), resolution.to_dict()))
+    per_distance = points * resolution.detector_nodes * resolution.angles
     if per_distance > MAX_INTERACTIONS_PER_DISTANCE:
         raise TooLargeError(
             f"the resolution asks for {per_distance:.2g} interactions per distance, over the "

@@ -300,7 +300,7 @@ def sweep(
         configs = [configs]
     if not force:
         check_cost(
-            setup.rotor_count if isinstance(setup, Setup) else 2,
+            setup if isinstance(setup, Setup) else None,
             resolution if isinstance(resolution, Resolution) else Resolution.default(),
             sized_count(d0) or 1,
         )
@@ -499,7 +499,7 @@ def chunked_sweep(
 
     check_executor(executor)
     if not (force or forced()):
-        check_cost(s.rotor_count, r, sized_count(distances) or 1)
+        check_cost(s, r, sized_count(distances) or 1)
     if distances.ndim != 1 or distances.size == 0:
         raise InvalidValueError(
             f"d0 must be a number or a non-empty 1-D sequence of m, got shape {distances.shape}"

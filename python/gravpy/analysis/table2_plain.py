@@ -61,7 +61,7 @@ def table2_rows(setup: Setup, d0: Sequence[float], resolution: Resolution, metho
     forcing = force or forced()
     # In the sweep's order: the cost first, then the harmonics and threads.
     if not force:
-        check_cost(setup.rotor_count, resolution, len(d0))
+        check_cost(setup, resolution, len(d0))
     harmonics = checked_harmonics(harmonics, resolution.angles, threads)
     d0 = [float(d) for d in d0]
     with distance_progress(progress, len(d0)) as callback:
