@@ -26,8 +26,10 @@ impl Drop for CountedOut {
     }
 }
 
-/// Threads of this crate's pools that are still running their work (see
-/// [`LIVE_POOL_THREADS`]): after an eviction has returned, exactly those of the cached pools.
+/// Threads of this crate's pools that are still running their work: each is counted in
+/// before it is spawned and out on the thread itself when its rayon loop has returned, so that
+/// the figure is exact whatever the load. After an eviction has returned it is exactly the
+/// threads of the cached pools (the OS may list a joined thread a moment longer).
 pub fn live_pool_threads() -> usize {
     LIVE_POOL_THREADS.load(Ordering::SeqCst)
 }
