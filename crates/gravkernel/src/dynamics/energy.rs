@@ -87,6 +87,7 @@ pub fn energy_flow(
     harmonic: usize,
     coefficient: Complex64,
 ) -> Result<EnergyFlow> {
+    setup.validate()?;
     check_finite("coefficient", coefficient.re, "N")?;
     check_finite("coefficient", coefficient.im, "N")?;
     let response = Response::new(

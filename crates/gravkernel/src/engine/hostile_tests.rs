@@ -1,7 +1,7 @@
 //! Unit tests of the Rust side of issue 23's hostile inputs: `body_field`'s resolution and
 //! point cap (item 1), every point mass of a body counted against the caps and the overlap
 //! check of many holes bounded and cancellable (item 2), and the setup validated by every
-//! constructor that takes one (item 5).
+//! constructor that takes one, and G by the functions that compute with it (item 5).
 
 use crate::engine::*;
 use crate::error::Error;
@@ -224,7 +224,14 @@ fn every_constructor_that_takes_a_setup_validates_it() {
     let res = Resolution::default();
     let err = SweepGrid::new(&setup, &res, &configs, &[2], &[0.3]).unwrap_err();
     assert_eq!(field_named(err), "gravitational_constant");
-    let err = Engine::new(setup, res).unwrap_err();
+    let err = Engine::new(setup.clone(), res).unwrap_err();
+    assert_eq!(field_named(err), "gravitational_constant");
+    // And the functions that compute with the setup's G.
+    let c = Complex64::new(1e-12, 0.0);
+    let err = rotor_gravitational_wave_power(&setup, 0, 100.0).unwrap_err();
+    assert_eq!(field_named(err), "gravitational_constant");
+    let g = setup.gravitational_constant;
+    let err = Response::new(&setup.detector, g, 2, c).unwrap_err();
     assert_eq!(field_named(err), "gravitational_constant");
     // The valid setup still builds a sweep.
     Sweep::new(Setup::paper(), vec![0.3], coefficients, angles).unwrap();

@@ -33,6 +33,8 @@ pub struct Response {
 impl Response {
     /// The response of `beam` to coefficient `c` of harmonic `n >= 1`, with constant `g`.
     pub fn new(beam: &FreeFreeBeam, g: f64, n: usize, c: Complex64) -> Result<Self> {
+        // A G < 0 would flip Gamma's sign (issue 23, item 5).
+        check_positive("gravitational_constant", g, "m^3 kg^-1 s^-2")?;
         if n == 0 {
             return Err(Error::OutOfRange {
                 field: "harmonic".into(),
@@ -83,6 +85,7 @@ pub fn gravitational_wave_power_of_inertia(i_z: f64, omega: f64, g: f64) -> f64 
 /// (rad/s), from its z-moment of inertia (paper App. C, Eq. 5). Errors name `bar` (the index)
 /// and `omega`.
 pub fn rotor_gravitational_wave_power(setup: &Setup, index: usize, omega: f64) -> Result<f64> {
+    setup.validate()?;
     let rotors = setup.rotor_count();
     if index >= rotors {
         return Err(Error::OutOfRange {

@@ -57,3 +57,17 @@ fn energy_flow_is_the_work_done_by_the_force() {
     assert!(e.gw_power_coherent.unwrap() > e.gw_power);
     assert!(energy_flow(&setup, &cfg, 0, c).is_err());
 }
+
+#[test]
+fn energy_flow_refuses_a_setup_with_a_negative_g() {
+    // A G < 0 flips Gamma (issue 23, item 5): every function that computes with a setup's G
+    // validates the setup.
+    let mut setup = Setup::paper();
+    setup.gravitational_constant = -setup.gravitational_constant;
+    let cfg = Configuration::parse("CCW-CW", &setup).unwrap();
+    let err = energy_flow(&setup, &cfg, 2, Complex64::new(1e-12, 0.0)).unwrap_err();
+    assert!(
+        err.to_string().starts_with("gravitational_constant = -"),
+        "{err}"
+    );
+}
