@@ -257,17 +257,22 @@ impl Engine {
                 }
             }
             let nw = wide.harmonics.len();
+            let of = |c: usize, i: usize, m: usize| {
+                wide.harmonics
+                    .iter()
+                    .position(|&k| k == m)
+                    .map(|w| estimate[(c * nw + w) * nd + i])
+            };
             for c in 0..nc {
                 for (j, &n) in grid.harmonics.iter().enumerate() {
                     for i in 0..nd {
-                        let envelope = wide
-                            .harmonics
-                            .iter()
-                            .enumerate()
-                            .filter(|&(_, &m)| m + 2 == n || m == n || m == n + 2)
-                            .map(|(w, _)| estimate[(c * nw + w) * nd + i])
-                            .fold(0.0f64, f64::max);
-                        error[at(c, j, i)] += envelope;
+                        let own = of(c, i, n).unwrap_or(0.0);
+                        let below = n
+                            .checked_sub(2)
+                            .filter(|&m| m >= 1)
+                            .and_then(|m| of(c, i, m));
+                        let above = of(c, i, n + 2);
+                        error[at(c, j, i)] += own.max(dip_guard(below, above));
                     }
                 }
             }
@@ -381,6 +386,18 @@ fn neighbourhood(harmonics: &[usize], max_n: usize) -> Vec<usize> {
     out.sort_unstable();
     out.dedup();
     out
+}
+
+/// What the neighbours n - 2 and n + 2 say of harmonic n's quadrature error: their geometric
+/// mean, which a smoothly decaying error meets at n (so that it adds nothing there) while an
+/// accidental cancellation of n's own difference falls below it; the one neighbour there is at
+/// either end of the range.
+fn dip_guard(below: Option<f64>, above: Option<f64>) -> f64 {
+    match (below, above) {
+        (Some(b), Some(a)) => (a * b).sqrt(),
+        (Some(x), None) | (None, Some(x)) => x,
+        (None, None) => 0.0,
+    }
 }
 
 /// 2 / (G m*): Gamma = 2 c_n / (G m*) with the modal mass the responses use (paper Eq. 2):
@@ -617,6 +634,15 @@ mod tests {
         // A flat spectrum and none at all.
         assert_eq!(aliasing(&[1.0; 33], 2, 64), ALIASING_SAFETY * 2.0);
         assert_eq!(aliasing(&[0.0; 33], 2, 64), 0.0);
+    }
+
+    #[test]
+    fn the_dip_guard_interpolates_the_neighbours_geometrically() {
+        // A smooth decay by 10 per two harmonics: the guard meets the harmonic's own estimate.
+        assert!((dip_guard(Some(1e-4), Some(1e-6)) - 1e-5).abs() < 1e-18);
+        assert_eq!(dip_guard(None, Some(3e-7)), 3e-7);
+        assert_eq!(dip_guard(Some(2.0), None), 2.0);
+        assert_eq!(dip_guard(None, None), 0.0);
     }
 
     #[test]
