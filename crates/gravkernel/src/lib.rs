@@ -127,17 +127,18 @@ pub mod low_level {
 }
 
 pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};
+pub use engine::DEFAULT_SERIES_TOLERANCE;
 pub use engine::{
     all_configurations, all_names, body_field, body_field_limited, gravitational_wave_power,
-    Configuration, Direction, Engine, ErrorBar, FieldLimits, FieldSource, Response, ResponseGrid,
-    Sweep, SweepGrid,
+    BoundedSeries, Configuration, Direction, Engine, ErrorBar, FieldLimits, FieldSource, Response,
+    ResponseGrid, Sweep, SweepGrid,
 };
 pub use error::{Error, Result};
 pub use geometry::{Bar, Body, BodyShape, Hole, PointCloud};
 pub use num_complex::Complex64;
 pub use numerics::{
     fit_power_law, AxisRule, BarModel, BarRule, BodyRule, DetectorModel, DetectorRule, FitMethod,
-    PowerLawFit, Resolution, RotorSeries,
+    InterpolationError, PowerLawFit, Resolution, RotorSeries,
 };
 pub use parallel::with_threads;
 #[cfg(feature = "schema")]

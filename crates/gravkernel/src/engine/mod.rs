@@ -5,6 +5,7 @@
 //! Depends on the kernel, the setup, the geometry, the detector and the numerics.
 
 pub mod body_field;
+pub mod bounded_series;
 mod closed_form;
 pub mod configuration;
 pub mod error_bar;
@@ -18,6 +19,7 @@ pub mod roundoff;
 pub mod sweep;
 
 pub use body_field::{body_field, body_field_limited, FieldLimits, FieldSource};
+pub use bounded_series::{BoundedSeries, DEFAULT_SERIES_TOLERANCE};
 pub use configuration::{
     all_configurations, all_names, check_rotor_count, configurations, Configuration, Direction,
 };

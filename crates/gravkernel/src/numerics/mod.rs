@@ -9,11 +9,15 @@ pub mod power_law;
 pub mod quadrature;
 pub mod resolution;
 pub mod series;
+pub mod series_error;
 
 pub use power_law::{fit_power_law, FitMethod, PowerLawFit};
 pub use quadrature::AxisRule;
 pub use resolution::{BarModel, BarRule, BodyRule, DetectorModel, DetectorRule, Resolution};
 pub use series::RotorSeries;
+pub use series_error::InterpolationError;
 
+#[cfg(test)]
+mod series_tests;
 #[cfg(test)]
 mod tests;

@@ -1,8 +1,10 @@
 //! A rotor's modal force as a Fourier series over its angle: every harmonic up to N/2 of the N
 //! angle samples, so that the series interpolates the samples exactly (docs/design.md#harmonics: c_n = (1/N) sum_j F_j e^{-i n phi_j}).
 
+use super::series_error::InterpolationError;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
+use std::f64::consts::TAU;
 use std::sync::Arc;
 
 /// One rotor's modal force F(phi) (N) as the trigonometric interpolant of its N angle samples:
@@ -17,9 +19,12 @@ use std::sync::Arc;
 /// **Accuracy between the samples.** The series equals the force at the N sample angles; in
 /// between it misses the harmonics above N/2 (they alias onto the ones kept). For the paper's
 /// bars at d0 = 0.3 m that is about 1e-5 of the peak at mid-sample angles with the default 64
-/// angles, and it falls geometrically with N: 256 angles give about 1e-12. A simulator that
-/// needs more than the default takes a resolution with more `angles`, or calls
-/// [`crate::Engine::modal_forces`], which evaluates the force directly at any angle.
+/// angles, and it falls geometrically with N: 256 angles give about 1e-12; near contact it
+/// falls far more slowly. Each series carries a bound on that error, for values and slopes,
+/// estimated from the decay of its own top harmonics ([`RotorSeries::interpolation_error`],
+/// docs/design.md#the-rotorseries-interpolation-bound);
+/// [`crate::Engine::rotor_series_within`] doubles N until the bound meets a tolerance, and
+/// [`crate::Engine::modal_forces`] evaluates the force directly at any angle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorSeries {
     /// c_n over the absolute angle, n = 0 ..= N/2.
@@ -30,6 +35,8 @@ pub struct RotorSeries {
     samples: usize,
     /// The rotor's phase offset, rad.
     phase_offset: f64,
+    /// The bound on the error between the samples (from `coefficients`).
+    error: InterpolationError,
 }
 
 impl RotorSeries {
@@ -37,6 +44,11 @@ impl RotorSeries {
     /// [`crate::Engine::bar_coefficients`] gives them) from `samples` angle samples, for a
     /// rotor with `phase_offset` (rad). The absolute-angle coefficients are
     /// c_n = own_n e^{i n offset}, since F(phi) = F_own(phi + offset).
+    ///
+    /// Refuses a sample count outside 2 ..= [`crate::limits::MAX_ANGLES`], a coefficient count
+    /// other than N/2 + 1, and a non-finite coefficient or offset ([`Error::OutOfRange`] or
+    /// [`Error::Invalid`], naming the field). Any finite offset is allowed: it is reduced
+    /// modulo a turn before it multiplies the harmonic number.
     pub fn new(own: &[Complex64], samples: usize, phase_offset: f64) -> Result<Self> {
         crate::error::check_count("samples", samples, 2, crate::limits::MAX_ANGLES)?;
         if own.len() != samples / 2 + 1 {
@@ -56,10 +68,15 @@ impl RotorSeries {
             });
         }
         crate::error::check_finite("phase_offset", phase_offset, "rad")?;
+        // n * offset overflows to infinity for a huge offset (and the phasor turns NaN), and
+        // loses the phase long before: reduce the offset modulo a turn first. `%` (fmod) is
+        // exact and leaves an offset within a turn, of either sign, bit for bit as it was,
+        // so every earlier series is unchanged (rem_euclid would round a negative one).
+        let turned = phase_offset % TAU;
         let coefficients: Arc<[Complex64]> = own
             .iter()
             .enumerate()
-            .map(|(n, c)| c * Complex64::from_polar(1.0, n as f64 * phase_offset))
+            .map(|(n, c)| c * Complex64::from_polar(1.0, n as f64 * turned))
             .collect();
         let nyquist = samples.is_multiple_of(2).then_some(samples / 2);
         let weighted = coefficients
@@ -73,11 +90,13 @@ impl RotorSeries {
                 }
             })
             .collect();
+        let error = InterpolationError::of(&coefficients, samples);
         Ok(Self {
             coefficients,
             weighted,
             samples,
             phase_offset,
+            error,
         })
     }
 
@@ -100,6 +119,34 @@ impl RotorSeries {
     /// amplitude of harmonic n >= 1 below N/2 is 2 |c_n|.
     pub fn harmonic(&self, n: usize) -> Option<Complex64> {
         self.coefficients.get(n).copied()
+    }
+
+    /// The bound on the series' error between its samples, for [`RotorSeries::eval`] (a
+    /// fraction of the peak sum_n w_n |c_n|) and for the slope of
+    /// [`RotorSeries::eval_with_derivative`] (a fraction of sum_n w_n n |c_n|): see
+    /// [`InterpolationError`].
+    pub fn interpolation_error(&self) -> InterpolationError {
+        self.error
+    }
+
+    /// The peak P = sum_n w_n |c_n| (N) the value bound is relative to: the most |F| of the
+    /// series can reach.
+    pub fn peak(&self) -> f64 {
+        self.weighted.iter().map(|a| a.norm()).sum()
+    }
+
+    /// The peak D = sum_n w_n n |c_n| (N/rad) the slope bound is relative to.
+    pub fn slope_peak(&self) -> f64 {
+        self.weighted
+            .iter()
+            .enumerate()
+            .map(|(n, a)| n as f64 * a.norm())
+            .sum()
+    }
+
+    /// Whether both bounds of [`RotorSeries::interpolation_error`] are at most `tolerance`.
+    pub fn meets_tolerance(&self, tolerance: f64) -> bool {
+        self.error.within(tolerance)
     }
 
     /// All coefficients c_0 ..= c_{N/2} over the absolute angle.
