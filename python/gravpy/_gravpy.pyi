@@ -32,6 +32,7 @@ __all__ = [
     "phase_transfer",
     "precision_verdict",
     "rotor_series",
+    "series_interpolation_error",
     "setup_to_toml",
     "simulate_jitter",
     "sweep",
@@ -130,7 +131,11 @@ def rotor_series(
     resolution: dict[str, Any],
     threads: Optional[int] = None,
     force: bool = False,
+    tolerance: Optional[float] = None,
 ) -> list[dict[str, Any]]: ...
+def series_interpolation_error(
+    coefficients: npt.NDArray[np.complex128], samples: int
+) -> tuple[float, float]: ...
 def body_field(
     body: dict[str, Any],
     points: npt.NDArray[np.float64],

@@ -7,8 +7,10 @@ use crate::errors::{conversion_error, interruptible, KernelError};
 use gravkernel::limits::Budget;
 use gravkernel::setup::{BarSpec, BodySpec};
 use gravkernel::with_threads;
-use gravkernel::{Bar, Body, Complex64, Engine, FieldLimits, FieldSource};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use gravkernel::{Bar, Body, Complex64, Engine, FieldLimits, FieldSource, InterpolationError};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::depythonize;
@@ -41,9 +43,12 @@ pub fn modal_forces<'py>(
 }
 
 /// Each rotor's Fourier series at `d0`: a list of dicts with `coefficients` (complex, N/2 + 1
-/// harmonics over the absolute angle, N), `samples` (N) and `phase_offset` (rad).
+/// harmonics over the absolute angle, N), `samples` (N), `phase_offset` (rad) and
+/// `stopped_by` (`None`, or why the sample count stopped short of `tolerance`). Without
+/// `tolerance`, N is `resolution.angles`; with it, N doubles from there until every rotor's
+/// interpolation bound meets it (`Engine::rotor_series_within`).
 #[pyfunction]
-#[pyo3(signature = (setup, d0, resolution, threads=None, force=false))]
+#[pyo3(signature = (setup, d0, resolution, threads=None, force=false, tolerance=None))]
 pub fn rotor_series<'py>(
     py: Python<'py>,
     setup: &Bound<'py, PyAny>,
@@ -51,6 +56,7 @@ pub fn rotor_series<'py>(
     resolution: &Bound<'py, PyAny>,
     threads: Option<usize>,
     force: bool,
+    tolerance: Option<f64>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let setup = setup_from_py(setup)?;
     let resolution = resolution_from_py(resolution)?;
@@ -62,8 +68,16 @@ pub fn rotor_series<'py>(
         1,
     )
     .map_err(KernelError)?;
-    let series = interruptible(py, |cancel| {
-        with_threads(threads, || engine.rotor_series_cancellable(d0, cancel)).and_then(|r| r)
+    let (series, stopped_by) = interruptible(py, |cancel| {
+        with_threads(threads, || match tolerance {
+            None => engine
+                .rotor_series_cancellable(d0, cancel)
+                .map(|s| (s, None)),
+            Some(t) => engine
+                .rotor_series_within_cancellable(d0, t, cancel)
+                .map(|b| (b.series, b.stopped_by)),
+        })
+        .and_then(|r| r)
     })?;
     series
         .iter()
@@ -73,9 +87,22 @@ pub fn rotor_series<'py>(
             out.set_item("coefficients", PyArray1::from_vec(py, c))?;
             out.set_item("samples", s.samples())?;
             out.set_item("phase_offset", s.phase_offset())?;
+            out.set_item("stopped_by", stopped_by.clone())?;
             Ok(out)
         })
         .collect()
+}
+
+/// The interpolation bound of the series of `coefficients` (c_0 ..= c_{N/2}) from `samples`
+/// = N samples: (values, slopes), each a fraction of its peak (`InterpolationError::of`).
+#[pyfunction]
+pub fn series_interpolation_error(
+    coefficients: PyReadonlyArray1<'_, Complex64>,
+    samples: usize,
+) -> (f64, f64) {
+    let c = coefficients.as_array().iter().copied().collect::<Vec<_>>();
+    let bound = InterpolationError::of(&c, samples);
+    (bound.value, bound.derivative)
 }
 
 /// Gravitational acceleration (m/s^2) of a bare `body` at `points` (shape (N, 3), m), turned by

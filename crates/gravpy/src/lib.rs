@@ -192,6 +192,7 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compute::field, m)?)?;
     m.add_function(wrap_pyfunction!(embedding::modal_forces, m)?)?;
     m.add_function(wrap_pyfunction!(embedding::rotor_series, m)?)?;
+    m.add_function(wrap_pyfunction!(embedding::series_interpolation_error, m)?)?;
     m.add_function(wrap_pyfunction!(embedding::body_field, m)?)?;
     Ok(())
 }

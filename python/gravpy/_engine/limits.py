@@ -24,6 +24,7 @@ __all__ = [
     "MAX_SWEEP_POINTS",
     "MAX_FIELD_POINTS",
     "MAX_FORCE_EVALUATIONS",
+    "MAX_SERIES_TERMS",
     "MAX_TIME_STEPS",
     "MAX_THREADS",
     "max_harmonic",
@@ -53,6 +54,10 @@ MAX_FIELD_POINTS = 1_000_000
 #: Most rows of rotor angles of one ``modal_forces`` call, and angles of one
 #: ``RotorSeries.eval``.
 MAX_FORCE_EVALUATIONS = 1_000_000
+#: Most angle x harmonic terms of one ``RotorSeries.eval`` (each a complex exponential, about
+#: 20 ns): half a minute of work. The evaluation runs in chunks, so memory stays bounded
+#: whatever the count; this caps the time.
+MAX_SERIES_TERMS = 10**9
 #: Most integration steps of a jitter simulation (duration / step).
 MAX_TIME_STEPS = 100_000_000
 

@@ -11,6 +11,7 @@ added inside, as in the harmonic path.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Optional
 
 import numpy as np
@@ -18,12 +19,21 @@ import numpy.typing as npt
 
 from .. import _gravpy
 from .arguments import check_fields, checked, real_array
-from .limits import MAX_FORCE_EVALUATIONS, check_count, check_threads
+from .caller_warnings import NumericalAccuracyWarning, warn_at_caller
+from .limits import MAX_FORCE_EVALUATIONS, MAX_SERIES_TERMS, check_count, check_threads
 from .resolution import Resolution
 from .setups import Setup, paper_setup
-from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
+from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError, TooLargeError
 
-__all__ = ["RotorSeries", "modal_forces", "rotor_series"]
+__all__ = ["DEFAULT_SERIES_TOLERANCE", "RotorSeries", "modal_forces", "rotor_series"]
+
+#: The interpolation tolerance :func:`rotor_series` meets when none is named: 1e-6 of the
+#: peak, for values and slopes alike (gravkernel's ``DEFAULT_SERIES_TOLERANCE``).
+DEFAULT_SERIES_TOLERANCE = 1e-6
+
+#: Angle x harmonic terms evaluated at once by :meth:`RotorSeries.eval`: 16 MiB of complex
+#: numbers, so that memory stays bounded however many angles are asked for.
+_EVAL_CHUNK_TERMS = 2**20
 
 
 @checked
@@ -97,6 +107,12 @@ class RotorSeries:
     the absolute angle phi of :func:`modal_forces` (the phase offset is inside the c_n).
     Mirrors gravkernel's ``RotorSeries``.
 
+    Between its samples the series misses the harmonics above N/2. It carries a bound on
+    that error, estimated from the decay of its own top harmonics
+    (docs/design.md#the-rotorseries-interpolation-bound): :attr:`value_error` and
+    :attr:`derivative_error`. :func:`rotor_series` chooses N so that both stay under its
+    ``tolerance``.
+
     Parameters
     ----------
     coefficients : ndarray of complex, shape (N // 2 + 1,)
@@ -120,7 +136,8 @@ class RotorSeries:
     ``coefficients`` is stored as a read-only complex copy, so the value cannot change
     under a frozen instance. Two series are equal (``==``) when their samples, offsets and
     coefficients are all equal (:func:`numpy.array_equal`); a series is not hashable, as
-    its array is not.
+    its array is not. The bounds are computed from the coefficients, so they take no part
+    in equality.
     """
 
     coefficients: npt.NDArray[np.complex128]
@@ -151,6 +168,35 @@ class RotorSeries:
         frozen = np.array(raw, dtype=np.complex128)  # a copy: the caller's array stays theirs
         frozen.flags.writeable = False
         object.__setattr__(self, "coefficients", frozen)
+
+    @cached_property
+    def _bound(self) -> tuple[float, float]:
+        """(value_error, derivative_error), gravkernel's ``InterpolationError`` of the
+        coefficients (computed once, on first use)."""
+        return _gravpy.series_interpolation_error(self.coefficients, int(self.samples))
+
+    @property
+    def value_error(self) -> float:
+        """Bound on ``|F - eval|`` between the samples, as a fraction of the peak.
+
+        The peak is ``sum_n w_n |c_n|``, the most the series can reach (and its value where
+        the harmonics come into phase, as a bar's do facing the detector). Estimated from the
+        decay of the top harmonics, extrapolated past N/2 with a safety factor of 2
+        (docs/design.md#the-rotorseries-interpolation-bound); ``inf`` when they do not decay.
+        """
+        return float(self._bound[0])
+
+    @property
+    def derivative_error(self) -> float:
+        """Bound on the error of the slope dF/dphi of :meth:`eval_with_derivative`, as a
+        fraction of ``sum_n w_n n |c_n|`` (the most the slope can reach); as
+        :attr:`value_error` otherwise."""
+        return float(self._bound[1])
+
+    def meets_tolerance(self, tolerance: float) -> bool:
+        """Whether :attr:`value_error` and :attr:`derivative_error` are both at most
+        ``tolerance`` (a fraction of their peaks)."""
+        return max(self._bound) <= tolerance
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, RotorSeries):
@@ -202,12 +248,30 @@ class RotorSeries:
         """
         angles = real_array("angle_deg", angle_deg)
         check_count("angle_deg (evaluations)", angles.size, MAX_FORCE_EVALUATIONS)
+        harmonics = len(self.coefficients)
+        if angles.size * harmonics > MAX_SERIES_TERMS:
+            raise TooLargeError(
+                f"angle_deg: {angles.size} angles x {harmonics} harmonics = "
+                f"{angles.size * harmonics:.3g} terms is over the cap of {MAX_SERIES_TERMS:.0e} "
+                "(MAX_SERIES_TERMS); evaluate fewer angles per call"
+            )
         if not np.all(np.isfinite(angles)):
             raise OutOfRangeError("angle_deg is not allowed: every angle must be finite (degrees)")
-        phi = np.radians(angles)
-        n = np.arange(len(self.coefficients))
-        z = self._weighted() * np.exp(1j * np.multiply.outer(phi, n))
-        return z.real.sum(axis=-1), -(n * z.imag).sum(axis=-1)
+        # fmod is exact and leaves an angle within a turn unchanged; a huge one would make
+        # n phi overflow to inf (and the exponential NaN).
+        phi = np.radians(np.fmod(angles, 360.0)).ravel()
+        n = np.arange(harmonics)
+        weighted = self._weighted()
+        value = np.empty(phi.size)
+        slope = np.empty(phi.size)
+        # In chunks of angles: each row's sums are the same as in one piece, and memory stays
+        # at _EVAL_CHUNK_TERMS terms whatever the count.
+        step = max(1, _EVAL_CHUNK_TERMS // harmonics)
+        for start in range(0, phi.size, step):
+            z = weighted * np.exp(1j * np.multiply.outer(phi[start:start + step], n))
+            value[start:start + step] = z.real.sum(axis=-1)
+            slope[start:start + step] = -(n * z.imag).sum(axis=-1)
+        return value.reshape(angles.shape), slope.reshape(angles.shape)
 
 
 @checked
@@ -218,11 +282,15 @@ def rotor_series(
     resolution: Optional[Resolution] = None,
     threads: Optional[int] = None,
     force: bool = False,
+    tolerance: Optional[float] = DEFAULT_SERIES_TOLERANCE,
 ) -> list[RotorSeries]:
     """Each rotor's modal force over its absolute angle as a Fourier series.
 
-    From the resolution's N angle samples at ``d0``: every harmonic up to N/2, so the series
-    passes through the samples of :func:`modal_forces` exactly.
+    From N angle samples at ``d0``: every harmonic up to N/2, so the series passes through the
+    samples of :func:`modal_forces` exactly. N starts at ``resolution.angles`` and doubles
+    until every rotor's interpolation bound (:attr:`RotorSeries.value_error` and
+    :attr:`RotorSeries.derivative_error`) is at most ``tolerance``: near contact the harmonics
+    decay slowly and N grows (docs/design.md#the-rotorseries-interpolation-bound).
 
     Parameters
     ----------
@@ -231,29 +299,56 @@ def rotor_series(
     setup : Setup, optional
         The paper's setup when omitted.
     resolution : Resolution, optional
-        :meth:`Resolution.default` when omitted; ``resolution.angles`` is N.
+        :meth:`Resolution.default` when omitted; ``resolution.angles`` is the first N.
     threads : int, optional
         Worker threads. Results do not depend on it.
     force : bool
         Compute even when the cost estimate is over the budget.
+    tolerance : float or None
+        Largest interpolation bound accepted, a fraction of the peak, for values and slopes
+        alike; 1e-6 by default. ``None`` keeps N = ``resolution.angles`` exactly (the series
+        of earlier versions, bit for bit). When the resolution's N already meets the
+        tolerance, the series are those of ``tolerance=None``.
 
     Returns
     -------
     list of RotorSeries
-        One per rotor, bars first.
+        One per rotor, bars first, all with the same N.
+
+    Raises
+    ------
+    ValueError
+        :class:`~gravpy.errors.OutOfRangeError` for a ``tolerance`` that is not a finite
+        number above 0.
+
+    Warns
+    -----
+    NumericalAccuracyWarning
+        When the tolerance cannot be met: a further doubling would pass the cap on angle
+        samples (65 536), the cost budget or the hard cap on interactions. The series are
+        then the finest computed, and their bounds say how good they are.
 
     Examples
     --------
     >>> import gravpy
     >>> bar1, bar2 = gravpy.rotor_series(0.3)
-    >>> bar1.samples
+    >>> bar1.samples, bar1.value_error < 1e-6
+    (256, True)
+    >>> gravpy.rotor_series(0.3, tolerance=None)[0].samples
     64
     """
     s = setup if setup is not None else paper_setup()
     res = resolution if resolution is not None else Resolution.default()
     check_threads(threads)
-    raw = _gravpy.rotor_series(s.to_dict(), float(d0), res.to_dict(), threads, force)
-    return [
+    if tolerance is not None and (isinstance(tolerance, bool) or not isinstance(tolerance, (int, float, np.floating, np.integer))
+                                  or not (np.isfinite(tolerance) and tolerance > 0)):
+        raise OutOfRangeError(
+            f"tolerance = {tolerance!r} is not allowed: it must be a finite number > 0 (a fraction "
+            "of the peak) or None"
+        )
+    limit = None if tolerance is None else float(tolerance)
+    raw = _gravpy.rotor_series(s.to_dict(), float(d0), res.to_dict(), threads, force, limit)
+    series = [
         RotorSeries(
             coefficients=np.asarray(r["coefficients"], dtype=np.complex128),
             samples=int(r["samples"]),
@@ -261,3 +356,21 @@ def rotor_series(
         )
         for r in raw
     ]
+    if limit is not None:
+        _warn_unmet(series, limit, float(d0), raw[0]["stopped_by"] if raw else None)
+    return series
+
+
+def _warn_unmet(series: list[RotorSeries], tolerance: float, d0: float, stopped_by: Optional[str]) -> None:
+    """One :class:`NumericalAccuracyWarning` when some rotor's bound is over ``tolerance``."""
+    worst = max(range(len(series)), key=lambda k: max(series[k]._bound), default=None)
+    if worst is None or series[worst].meets_tolerance(tolerance):
+        return
+    s = series[worst]
+    warn_at_caller(
+        f"rotor_series at d0 = {d0:.6g} m: rotor {worst} (bars first) keeps an interpolation bound "
+        f"of {s.value_error:.2g} (values) and {s.derivative_error:.2g} (slopes) of the peak "
+        f"with {s.samples} angle samples, over tolerance = {tolerance:.2g}: "
+        f"{stopped_by or 'no finer series was allowed'}; modal_forces evaluates the force directly",
+        NumericalAccuracyWarning,
+    )
