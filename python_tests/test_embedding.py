@@ -70,7 +70,7 @@ def test_fft_of_modal_forces_over_a_turn_reproduces_bar_coefficients(asymmetric:
 
 def test_series_harmonics_carry_the_phase_offset_and_the_slope_is_the_derivative(asymmetric: Setup) -> None:
     own = gravpy.sweep(asymmetric, [0.3], configs=["CCW-CCW"], harmonics=[2]).bar_coefficients[0]
-    series = gravpy.rotor_series(0.3, setup=asymmetric)
+    series = gravpy.rotor_series(0.3, setup=asymmetric, tolerance=None)  # the fixed 64 angles
     for k, s in enumerate(series):
         offset = np.radians(asymmetric.bars[k].phase_offset_deg + asymmetric.misalignment_deg)
         assert s.phase_offset_deg == pytest.approx(np.degrees(offset), rel=1e-14)

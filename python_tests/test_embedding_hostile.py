@@ -18,7 +18,7 @@ FAST = Resolution.default().replace(angles=16)
 
 @pytest.fixture(scope="module")
 def series() -> gravpy.RotorSeries:
-    return gravpy.rotor_series(0.3, resolution=FAST)[0]
+    return gravpy.rotor_series(0.3, resolution=FAST, tolerance=None)[0]
 
 
 def _bar() -> gravpy.Bar:

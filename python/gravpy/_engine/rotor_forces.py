@@ -332,7 +332,7 @@ def rotor_series(
     --------
     >>> import gravpy
     >>> bar1, bar2 = gravpy.rotor_series(0.3)
-    >>> bar1.samples, bar1.value_error < 1e-6
+    >>> bar1.samples, bar1.value_error < 1e-6  # 64 angles are about 1e-5 off here
     (256, True)
     >>> gravpy.rotor_series(0.3, tolerance=None)[0].samples
     64
@@ -362,15 +362,16 @@ def rotor_series(
 
 
 def _warn_unmet(series: list[RotorSeries], tolerance: float, d0: float, stopped_by: Optional[str]) -> None:
-    """One :class:`NumericalAccuracyWarning` when some rotor's bound is over ``tolerance``."""
-    worst = max(range(len(series)), key=lambda k: max(series[k]._bound), default=None)
-    if worst is None or series[worst].meets_tolerance(tolerance):
+    """One :class:`NumericalAccuracyWarning` when the doubling stopped short of ``tolerance``
+    (``stopped_by`` from the extension says why)."""
+    if stopped_by is None or not series:
         return
+    worst = max(range(len(series)), key=lambda k: max(series[k]._bound))
     s = series[worst]
     warn_at_caller(
-        f"rotor_series at d0 = {d0:.6g} m: rotor {worst} (bars first) keeps an interpolation bound "
-        f"of {s.value_error:.2g} (values) and {s.derivative_error:.2g} (slopes) of the peak "
-        f"with {s.samples} angle samples, over tolerance = {tolerance:.2g}: "
-        f"{stopped_by or 'no finer series was allowed'}; modal_forces evaluates the force directly",
+        f"rotor_series at d0 = {d0:.6g} m does not meet tolerance = {tolerance:.2g}: rotor {worst} "
+        f"(bars first) has an interpolation bound of {s.value_error:.2g} (values) and "
+        f"{s.derivative_error:.2g} (slopes) of the peak with {s.samples} angle samples, "
+        f"{stopped_by}; modal_forces evaluates the force directly",
         NumericalAccuracyWarning,
     )

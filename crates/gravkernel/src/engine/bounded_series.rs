@@ -83,9 +83,10 @@ impl Engine {
             // The model of the tail can miss structure beyond N/2 that the kept harmonics do
             // not show, so the bounds are trusted only once the bounds one doubling coarser
             // covered that series' error, measured exactly against these.
-            let confirmed = coarser
-                .as_ref()
-                .is_none_or(|c| bounds_cover_measured_error(c, &series));
+            let confirmed = within
+                && coarser
+                    .as_ref()
+                    .is_none_or(|c| bounds_cover_measured_error(c, &series));
             if within && confirmed {
                 return Ok(BoundedSeries {
                     series,
