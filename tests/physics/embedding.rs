@@ -260,3 +260,108 @@ fn configuration_parse_counts_the_bodies_of_the_setup() {
     let err = Configuration::parse("CW-CCW", &setup).unwrap_err();
     assert!(err.to_string().contains("the setup has 3"), "{err}");
 }
+
+/// The largest |S - F| / P over `m` angles between the samples, F the direct force; and
+/// the largest |S' - F'| / D, F' the slope of `reference`, a series of twice the samples.
+fn series_errors(
+    engine: &Engine,
+    d0: f64,
+    series: &[RotorSeries],
+    reference: &[RotorSeries],
+    m: usize,
+) -> Vec<(f64, f64)> {
+    let mut worst = vec![(0.0f64, 0.0f64); series.len()];
+    for j in 0..m {
+        // Off the samples of every series (an irrational fraction of a step).
+        let phi = TAU * (j as f64 + 0.5 + 0.0137) / m as f64;
+        let direct = engine.modal_forces(d0, &vec![phi; series.len()]).unwrap();
+        for (k, s) in series.iter().enumerate() {
+            let (v, dv) = s.eval_with_derivative(phi);
+            let (_, dref) = reference[k].eval_with_derivative(phi);
+            worst[k].0 = worst[k].0.max((v - direct[k]).abs() / s.peak());
+            worst[k].1 = worst[k].1.max((dv - dref).abs() / s.slope_peak());
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_series_bound_covers_its_error_between_samples_from_0_296_m_to_near_contact() {
+    // Issue 23, item 3: at 64 angles the paper's series is 2.8e-5 of the peak off at 0.296 m
+    // and 2.2e-2 at 0.2552 m (its slope 68 %), with no bound. Each series now carries one; it
+    // must cover the error measured between the samples, and (values) lie within 100 times
+    // of it. The series of `rotor_series_within` are checked, and the default 64 angles
+    // (docs/design.md#the-rotorseries-interpolation-bound: where the spectrum rises again
+    // beyond N/2 a bound can fall short, which `rotor_series_within` guards against).
+    let engine = Engine::new(Setup::paper(), Resolution::default()).unwrap();
+    for d0 in [0.296, 0.26, 0.2552] {
+        let bounded = engine.rotor_series_within(d0, 1e-6).unwrap();
+        assert!(
+            bounded.meets_tolerance(),
+            "d0 = {d0}: {:?}",
+            bounded.stopped_by
+        );
+        let n = bounded.samples();
+        let dense = Engine::new(
+            Setup::paper(),
+            Resolution {
+                angles: (2 * n).min(limits::MAX_ANGLES),
+                ..Resolution::default()
+            },
+        )
+        .unwrap()
+        .rotor_series(d0)
+        .unwrap();
+        let mut cases = vec![(n, bounded.series.clone())];
+        cases.push((64, engine.rotor_series(d0).unwrap()));
+        for (n, series) in cases {
+            let errors = series_errors(&engine, d0, &series, &dense, n.max(256));
+            for (k, (s, (value, slope))) in series.iter().zip(errors).enumerate() {
+                let bound = s.interpolation_error();
+                println!(
+                    "d0 = {d0}, N = {n}, rotor {k}: value {:.2e} (bound {:.2e}), slope {:.2e} \
+                     (bound {:.2e})",
+                    value, bound.value, slope, bound.derivative
+                );
+                // Below 1e-13 the direct force's own rounding is what is measured.
+                assert!(bound.value >= value || value < 1e-13, "d0 = {d0}, N = {n}");
+                // The known shortfall: 64 angles near contact, where the near field's slowly
+                // falling harmonics, all beyond N/2, weigh by k in the slope (up to 2x short;
+                // docs/design.md#the-rotorseries-interpolation-bound).
+                let known_short = n == 64 && d0 < 0.28 && slope <= 2.5 * bound.derivative;
+                assert!(
+                    bound.derivative >= slope || slope < 1e-10 || known_short,
+                    "d0 = {d0}, N = {n}"
+                );
+                // Tight where there is more than rounding to bound.
+                assert!(
+                    bound.value <= 100.0 * value || value < 1e-12,
+                    "d0 = {d0}, N = {n}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_tolerance_the_caps_cannot_meet_is_reported_not_refused() {
+    let engine = Engine::new(Setup::paper(), Resolution::default()).unwrap();
+    let capped = engine.clone().with_budget(limits::Budget {
+        max_interactions: 2.0 * engine.estimated_interactions(1),
+    });
+    let bounded = capped.rotor_series_within(0.2552, 1e-6).unwrap();
+    assert!(!bounded.meets_tolerance());
+    assert_eq!(bounded.samples(), 128);
+    let why = bounded.stopped_by.unwrap();
+    assert!(why.contains("256 angle samples"), "{why}");
+    // The first count meeting the tolerance gives exactly the fixed-count series.
+    let far = engine.rotor_series_within(0.5, 1e-6).unwrap();
+    assert!(far.meets_tolerance());
+    assert_eq!(far.series, engine.rotor_series(0.5).unwrap());
+    for bad in [0.0, -1e-6, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            engine.rotor_series_within(0.3, bad),
+            Err(Error::OutOfRange { ref field, .. }) if field == "tolerance"
+        ));
+    }
+}

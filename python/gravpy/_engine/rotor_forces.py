@@ -226,7 +226,8 @@ class RotorSeries:
         weights[0] = 1.0
         if self.samples % 2 == 0:
             weights[-1] = 1.0
-        return weights * self.coefficients
+        weighted: npt.NDArray[np.complex128] = weights * self.coefficients
+        return weighted
 
     def eval(self, angle_deg: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """F at absolute angles ``angle_deg`` (degrees, any shape), N.
