@@ -136,7 +136,7 @@ impl Engine {
     /// The same engine sampling `angles` angles per turn (the clouds and nodes do not depend
     /// on it), checked against the resolution's hard caps.
     fn with_angles(&self, angles: usize) -> Result<Engine> {
-        let mut resolution = self.resolution.clone();
+        let mut resolution = self.resolution;
         resolution.angles = angles;
         resolution.validate()?;
         let mut engine = self.clone();
