@@ -104,8 +104,8 @@ impl Engine {
             let finer = if angles > MAX_ANGLES {
                 Err(Error::TooLarge {
                     what: "the sample count".into(),
-                    estimate: format!("{angles} angle samples"),
-                    limit: format!("{MAX_ANGLES} (limits::MAX_ANGLES)"),
+                    estimate: format!("N = {angles}"),
+                    limit: format!("limits::MAX_ANGLES = {MAX_ANGLES}"),
                 })
             } else {
                 self.with_angles(angles)
@@ -122,10 +122,7 @@ impl Engine {
                     return Ok(BoundedSeries {
                         series,
                         tolerance,
-                        stopped_by: Some(format!(
-                            "{why}; doubling to {angles} angle samples: {what} of {estimate} \
-                             would pass {limit}"
-                        )),
+                        stopped_by: Some(format!("{why}; {what} to {estimate} would pass {limit}")),
                     })
                 }
                 Err(other) => return Err(other),
