@@ -33,6 +33,7 @@ __all__ = [
     "precision_verdict",
     "rotor_point_counts",
     "rotor_series",
+    "series_interpolation_error",
     "setup_to_toml",
     "simulate_jitter",
     "sweep",
@@ -132,7 +133,11 @@ def rotor_series(
     resolution: dict[str, Any],
     threads: Optional[int] = None,
     force: bool = False,
+    tolerance: Optional[float] = None,
 ) -> list[dict[str, Any]]: ...
+def series_interpolation_error(
+    coefficients: npt.NDArray[np.complex128], samples: int
+) -> tuple[float, float]: ...
 def body_field(
     body: dict[str, Any],
     points: npt.NDArray[np.float64],
