@@ -2,7 +2,9 @@
 
     python benches/error_bar.py                  # cost, the contract over 60 setups, honesty
     python benches/error_bar.py --quick          # fewer repeats, one seed
-    python benches/error_bar.py --contract-only --setups 60 --seed 23
+    python benches/error_bar.py --cost-only      # the bar's cost on the Table 2 sweep alone
+    python benches/error_bar.py --contract-only --setups 50 --model 1d --most-angles 512
+                                                 # the test's table (test_error_bar_contract.py)
 
 The contract (issue 23, docs/design.md#error-model): random setups (one or two bars, point
 clouds, cylinders with holes, gaps to contact from 2 mm to 5 m, every configuration, n = 1..8)
@@ -69,15 +71,18 @@ def honesty(seeds: list[int], cases: int) -> None:
               f"{np.median(ratios[finite & np.isfinite(ratios)]):.1f}")
 
 
-def contract(setups: int, seed: int) -> None:
+def contract(setups: int, seed: int, model: str, most_angles: int) -> None:
     """Print the coverage per regime and the tightness of the default bar over random setups."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python_tests"))
     from _error_bar_study import format_summary, study, summarise
 
     t = time.perf_counter()
-    entries = study(setups, seed)
-    print(f"error bar contract: {setups} random setups (seed {seed}), {entries.error.size} "
-          f"entries, {time.perf_counter() - t:.0f} s")
+    base = gravpy.Resolution.default().replace(model=model)
+    entries = study(setups, seed, base, most_angles)
+    print(f"error bar contract: {setups} random setups (seed {seed}), {model} detector model, "
+          f"references of at most {most_angles} angles, {entries.error.size} entries, "
+          f"{time.perf_counter() - t:.0f} s (gravpy {gravpy.__version__} from "
+          f"{Path(gravpy.__file__).parent})")
     print(format_summary(summarise(entries)))
 
 
@@ -86,14 +91,23 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="one seed, fewer repeats")
     p.add_argument("--contract-only", action="store_true", help="only the contract's table")
+    p.add_argument("--cost-only", action="store_true", help="only the cost on the Table 2 sweep")
     p.add_argument("--setups", type=int, default=60, help="random setups of the contract")
     p.add_argument("--seed", type=int, default=23, help="seed of the contract's setups")
+    p.add_argument("--model", choices=("3d", "1d"), default="3d",
+                   help="detector model of the base resolution (default: the default's, 3d)")
+    p.add_argument("--most-angles", type=int, default=2048,
+                   help="angles of the first reference at the most (a case that needs more is left undecided)")
     args = p.parse_args()
     if args.setups < 1:
         p.error("--setups must be at least 1")
+    if not 64 <= args.most_angles <= 16384:
+        p.error("--most-angles must be from 64 to 16384")
     if not args.contract_only:
         cost(3 if args.quick else 7)
-    contract(args.setups, args.seed)
+    if args.cost_only:
+        return
+    contract(args.setups, args.seed, args.model, args.most_angles)
     if not args.contract_only:
         honesty([20261216] if args.quick else [20261216, 1, 2, 3, 4, 5], 96)
 

@@ -58,6 +58,7 @@ class Entries:
     gap: np.ndarray  # m
     harmonic: np.ndarray
     body: np.ndarray  # a point cloud or a cylinder is among the rotors
+    setup: np.ndarray  # which setup of the study
 
     @classmethod
     def concat(cls, parts: list["Entries"]) -> "Entries":
@@ -174,7 +175,7 @@ def reference_resolution(base: Resolution, case: Case, level: int, most_angles: 
     # A disc's harmonics n >= 1 come from its holes (the disc is the same at every angle but
     # for its azimuthal steps, whose harmonics are multiples of their count): a modest refinement.
     # A hole's own rule takes the disc's radial order and a quarter of its azimuthal steps.
-    body = BodyRule(radial=_finer(base.body.radial, 1, level - 1), azimuthal=base.body.azimuthal * 2,
+    body = BodyRule(radial=_finer(base.body.radial, 1, level - 1), azimuthal=base.body.azimuthal * k,
                     height=_finer(base.body.height, 1, 2 * level))
     return base.replace(
         bar_model="prism", angles=reference_angles(base, case, level, most_angles), body=body,
@@ -192,13 +193,18 @@ def _gamma(case: Case, res: Resolution, bar: bool) -> tuple[np.ndarray, Optional
     return r.gamma[:, :, 0], (None if r.gamma_error is None else r.gamma_error[:, :, 0])
 
 
-def measure(case: Case, base: Resolution, most_angles: int = 2048) -> Entries:
+def measure(case: Case, base: Resolution, most_angles: int = 2048, index: int = 0) -> Entries:
     """The entries of one case: the base's Gamma and bar against two references (angles of
-    the first at most ``most_angles``: a case that needs more is left undecided)."""
+    the first at most ``most_angles``: a case that needs more is left undecided). A
+    configuration that repeats an earlier one's entries exactly (a mirror image) is left out."""
     gamma, bar = _gamma(case, base, True)
     assert bar is not None
     coarse, _ = _gamma(case, reference_resolution(base, case, 1, most_angles), False)
     fine, _ = _gamma(case, reference_resolution(base, case, 2, most_angles), False)
+    rows = np.stack([np.abs(gamma), bar, np.abs(gamma - fine)], axis=1)
+    keep = [c for c in range(rows.shape[0])
+            if not any(np.array_equal(rows[c], rows[d]) for d in range(c))]
+    gamma, bar, coarse, fine = gamma[keep], bar[keep], coarse[keep], fine[keep]
     size = gamma.size
     has_body = case.kind in ("points", "cylinder")
     return Entries(
@@ -206,7 +212,7 @@ def measure(case: Case, base: Resolution, most_angles: int = 2048) -> Entries:
         uncertainty=np.abs(fine - coarse).ravel(), gamma=np.abs(gamma).ravel(),
         gap=np.full(size, case.gap),
         harmonic=np.broadcast_to(np.asarray(HARMONICS), gamma.shape).ravel().copy(),
-        body=np.full(size, has_body),
+        body=np.full(size, has_body), setup=np.full(size, index),
     )
 
 
@@ -214,7 +220,7 @@ def study(setups: int, seed: int, base: Optional[Resolution] = None, most_angles
     """``setups`` random cases from ``seed`` at resolution ``base`` (the default one)."""
     rng = np.random.default_rng(seed)
     base = Resolution.default() if base is None else base
-    return Entries.concat([measure(draw_case(rng), base, most_angles) for _ in range(setups)])
+    return Entries.concat([measure(draw_case(rng), base, most_angles, i) for i in range(setups)])
 
 
 @dataclass(frozen=True)
@@ -223,6 +229,8 @@ class Regime:
 
     name: str
     decided: int
+    setups: int  # distinct setups among the decided entries
+    undecided: int
     covered: float
 
 
@@ -234,38 +242,42 @@ class Summary:
     median_ratio: float
     above_1000: float
     ratios: int
-    undecided: int
+    zeros: int  # exactly zero entries (a symmetric rotor's odd harmonics)
+    zeros_with_a_bar: int  # of those, the ones whose bar is not exactly zero
 
 
 def summarise(e: Entries) -> Summary:
     """Coverage per regime, the median bar/error ratio and the fraction of bars over 1000 times
     the error. An entry's coverage is decided where the references' difference is below
     ``DECIDED`` of the larger of its error and its bar; its ratio where it is below ``DECIDED``
-    of the error (an exactly zero error with a zero difference counts: its bar should be 0)."""
+    of the error. An exactly zero entry (its value and the reference's) is not counted in
+    either: it is checked on its own, for a bar of exactly zero."""
+    zero = (e.gamma == 0) & (e.error == 0)
     scale = np.maximum(e.error, e.bar)
-    decided = (e.uncertainty <= DECIDED * scale) | ((e.error == 0) & (e.uncertainty == 0))
+    decided = (e.uncertainty <= DECIDED * scale) & ~zero
     covered = e.error <= e.bar
     regimes = []
     for name, where in (("gap < 1 cm", e.gap < NEAR), ("gap >= 1 cm", e.gap >= NEAR),
                         ("odd harmonics", e.harmonic % 2 == 1), ("bodies", e.body),
                         ("all", np.ones_like(e.body))):
         sel = decided & where
-        regimes.append(Regime(name, int(sel.sum()), float(covered[sel].mean()) if sel.any() else math.nan))
-    exact_zero = (e.error == 0) & (e.uncertainty == 0)
-    has_ratio = decided & np.isfinite(e.bar) & (((e.error > 0) & (e.uncertainty <= DECIDED * e.error))
-                                                | (exact_zero & (e.bar > 0)))
-    with np.errstate(divide="ignore"):
-        ratio = np.where(e.error > 0, e.bar / np.where(e.error > 0, e.error, 1.0), np.inf)[has_ratio]
+        regimes.append(Regime(name, int(sel.sum()), int(np.unique(e.setup[sel]).size),
+                              int((~decided & ~zero & where).sum()),
+                              float(covered[sel].mean()) if sel.any() else math.nan))
+    has_ratio = decided & np.isfinite(e.bar) & (e.error > 0) & (e.uncertainty <= DECIDED * e.error)
+    ratio = e.bar[has_ratio] / e.error[has_ratio]
     return Summary(tuple(regimes), float(np.median(ratio)) if ratio.size else math.nan,
                    float(np.mean(ratio > 1000)) if ratio.size else math.nan, int(ratio.size),
-                   int((~decided).sum()))
+                   int(zero.sum()), int((zero & (e.bar != 0)).sum()))
 
 
 def format_summary(s: Summary) -> str:
     """The table the bench prints and the test shows with ``-s``."""
-    lines = [f"{'regime':<15} {'decided':>8} {'covered':>9}"]
+    lines = [f"{'regime':<15} {'decided':>8} {'setups':>7} {'undecided':>10} {'covered':>9}"]
     for r in s.regimes:
-        lines.append(f"{r.name:<15} {r.decided:>8} {100 * r.covered:>8.1f}%")
+        lines.append(f"{r.name:<15} {r.decided:>8} {r.setups:>7} {r.undecided:>10} "
+                     f"{100 * r.covered:>8.1f}%")
     lines.append(f"median bar/error {s.median_ratio:.3g} over {s.ratios} entries; "
-                 f"{100 * s.above_1000:.1f} % above 1000x; {s.undecided} entries undecided")
+                 f"{100 * s.above_1000:.1f} % above 1000x")
+    lines.append(f"exact zeros {s.zeros}, of which with a bar that is not zero: {s.zeros_with_a_bar}")
     return "\n".join(lines)

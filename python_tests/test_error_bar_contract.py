@@ -1,5 +1,6 @@
 """The error bar as a contract (issue 23): over random setups at the default resolution, it
-covers the error against a converged reference in every regime, and it says something.
+covers the error against a converged reference in every regime, and it says something (the
+contract's tightness is not yet met on this seed: see GUARD_MEDIAN_RATIO).
 
 The setups, references and figures are ``_error_bar_study.py``'s; ``benches/error_bar.py``
 prints the same table over more setups. ``pytest -s`` shows it.
@@ -15,29 +16,56 @@ from _error_bar_study import (
     MAX_FRACTION_ABOVE_1000,
     MAX_MEDIAN_RATIO,
     MIN_COVERAGE,
+    Summary,
     format_summary,
     study,
     summarise,
 )
 
-#: Random setups of the contract, and their seed (fixed: the test is deterministic).
+#: Random setups of the contract, and their seed: fixed, so that the test is deterministic, and
+#: not the seed the estimator was tuned on (23, the bench's table).
 SETUPS = 50
-SEED = 23
+SEED = 20261222
 #: The line detector model and references of at most 512 angles keep the test within a minute
 #: (a case that needs more angles is left undecided); ``benches/error_bar.py`` runs the 3d
 #: model and 2048 angles.
 BASE = gravpy.Resolution.default().replace(model="1d")
 MOST_ANGLES = 512
-#: Fewer decided entries than this in a regime would make its coverage a coin toss.
+#: Fewer decided entries or setups than these in a regime would make its coverage a coin toss
+#: (mirror configurations are counted once; entries of one setup are not independent).
 MIN_DECIDED = 40
+MIN_SETUPS = 8
 
 
-def test_the_default_error_bar_covers_every_regime_and_is_tight() -> None:
-    summary = summarise(study(SETUPS, SEED, BASE, MOST_ANGLES))
-    print("\n" + format_summary(summary))
+#: Tightness the bar holds on this seed today (17.1 and 4.8 %), with a margin: a regression
+#: guard. The contract's own 10 and 2 % hold on the seed the estimator was tuned on (23:
+#: `benches/error_bar.py --contract-only --setups 50 --model 1d --most-angles 512`), not yet here
+#: (issue 23 stays open for them: test_the_default_error_bar_is_as_tight_as_the_contract_asks).
+GUARD_MEDIAN_RATIO = 20.0
+GUARD_FRACTION_ABOVE_1000 = 0.06
+
+
+@pytest.fixture(scope="module")
+def summary() -> Summary:
+    """The study of the contract's setups, once for the module."""
+    s = summarise(study(SETUPS, SEED, BASE, MOST_ANGLES))
+    print("\n" + format_summary(s))
+    return s
+
+
+def test_the_default_error_bar_covers_every_regime(summary: Summary) -> None:
     for regime in summary.regimes:
         assert regime.decided >= MIN_DECIDED, (regime, format_summary(summary))
+        assert regime.setups >= MIN_SETUPS, (regime, format_summary(summary))
         assert regime.covered >= MIN_COVERAGE, (regime, format_summary(summary))
+    # An exactly zero harmonic (a symmetric rotor's odd one) carries a bar of exactly zero.
+    assert summary.zeros > 0 and summary.zeros_with_a_bar == 0, format_summary(summary)
+    assert summary.median_ratio <= GUARD_MEDIAN_RATIO, format_summary(summary)
+    assert summary.above_1000 <= GUARD_FRACTION_ABOVE_1000, format_summary(summary)
+
+
+@pytest.mark.xfail(strict=True, reason="issue 23: median 17.1 and 4.8 % above 1000x on this seed")
+def test_the_default_error_bar_is_as_tight_as_the_contract_asks(summary: Summary) -> None:
     assert summary.median_ratio <= MAX_MEDIAN_RATIO, format_summary(summary)
     assert summary.above_1000 <= MAX_FRACTION_ABOVE_1000, format_summary(summary)
 

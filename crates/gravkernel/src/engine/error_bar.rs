@@ -7,14 +7,17 @@
 //!   carried through the angle DFT, plus the DFT's own rounding; it grows without bound in
 //!   the far field, where the n = 2 force falls as d0^-6 while the summed terms fall as d0^-2;
 //! - angular aliasing: harmonic n of N samples also holds harmonics N - n and N + n,
-//!   estimated by extrapolating the last resolved harmonics geometrically;
+//!   extrapolated from the resolved tail of their parity, geometrically or, where its decay
+//!   slows (near contact), algebraically ([`super::aliasing_tail`]);
 //! - bar, body and detector quadrature: two embedded lower-order rules (one step coarser on
 //!   every spatial axis, then one more) estimate the full rule's error by Richardson's
 //!   argument. Where a turning point body passes the detector nearer than half the detector's
 //!   node spacing, no rule resolves it and there is no bound: the bar is infinite.
 
+use super::aliasing_tail::aliasing;
 use super::configuration::Direction;
 use super::grid::{ResponseGrid, SweepGrid};
+use super::quadrature_indicator::{dip_guard, neighbourhood, order_drop_rate, quadrature_estimate};
 use super::sweep::{Engine, Sweep};
 use crate::detector::modes::Mode;
 use crate::error::Result;
@@ -38,12 +41,17 @@ pub const QUADRATURE_SAFETY: f64 = 3.0;
 /// taken as far from their asymptotic convergence (no Richardson reduction).
 pub const ASYMPTOTIC: f64 = 1e-1;
 
-/// Largest convergence factor per halving the Richardson estimate believes: 2^(2p) of a
-/// composite Gauss rule of order 6, the default's. A smaller cap made the bar of a converged
-/// far-field result up to 64 times the error; an accidental cancellation of one harmonic's
-/// difference, which the cap used to guard against, is met by the envelope over neighbouring
-/// harmonics instead.
+/// Largest convergence factor per level the Richardson estimate believes: 2^(2p) of a
+/// composite Gauss rule of order 6, the default's, per halving of its cells. An axis of one
+/// cell that drops a Gauss point per level is held to the rate its gap allows
+/// ([`order_drop_rate`]). A single cap of 64 made the bar of a converged far-field result up to
+/// 64 times the error.
 pub const MAX_RATE: f64 = 4096.0;
+
+/// Largest convergence factor per level believed of an axis of one cell that drops a Gauss
+/// point per level, unless its gap allows more ([`order_drop_rate`]): 2^(2p) of order 3, the
+/// default's cross-sections.
+pub const ORDER_DROP_RATE: f64 = 64.0;
 
 /// Smallest convergence factor per halving of a far-off rule taken as converging: a midpoint
 /// rule's 4 and a margin.
@@ -243,11 +251,33 @@ impl Engine {
             let coarse = spatially_coarsened(&self.resolution);
             let level1 = self.embedded_gamma(&wide, &coarse, mode, cancel)?;
             let level2 = self.embedded_gamma(&wide, &spatially_coarsened(&coarse), mode, cancel)?;
+            let nw = wide.harmonics.len();
+            let caps: Vec<f64> = grid
+                .configurations
+                .iter()
+                .flat_map(|config| {
+                    let turning: Vec<bool> = config
+                        .directions()
+                        .iter()
+                        .map(|d| *d != Direction::Off)
+                        .collect();
+                    grid.distances.iter().map(move |&d0| {
+                        order_drop_rate(&self.setup, &self.resolution, &turning, d0)
+                    })
+                })
+                .collect();
             let mut estimate: Vec<f64> = full
                 .iter()
                 .zip(level1.iter().zip(&level2))
-                .map(|(g, (c1, c2))| {
-                    quadrature_estimate(g.norm(), (c1 - g).norm(), (c2 - c1).norm())
+                .enumerate()
+                .map(|(at_wide, (g, (c1, c2)))| {
+                    let (c, i) = (at_wide / (nw * nd), at_wide % nd);
+                    quadrature_estimate(
+                        g.norm(),
+                        (c1 - g).norm(),
+                        (c2 - c1).norm(),
+                        caps[c * nd + i],
+                    )
                 })
                 .collect();
             for variant in single_point_variants(&self.resolution, &coarse) {
@@ -256,7 +286,6 @@ impl Engine {
                     *e += QUADRATURE_SAFETY * MIDPOINT_FACTOR * (t - c1).norm();
                 }
             }
-            let nw = wide.harmonics.len();
             let of = |c: usize, i: usize, m: usize| {
                 wide.harmonics
                     .iter()
@@ -375,31 +404,6 @@ fn detector_spacing(setup: &Setup, resolution: &Resolution) -> f64 {
     spacing
 }
 
-/// The harmonics `harmonics` and their neighbours of the same parity, n - 2 and n + 2, from 1
-/// to `max_n`, sorted and without repeats.
-fn neighbourhood(harmonics: &[usize], max_n: usize) -> Vec<usize> {
-    let mut out: Vec<usize> = harmonics
-        .iter()
-        .flat_map(|&n| [n.saturating_sub(2), n, n + 2])
-        .filter(|&m| m >= 1 && m <= max_n)
-        .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
-}
-
-/// What the neighbours n - 2 and n + 2 say of harmonic n's quadrature error: their geometric
-/// mean, which a smoothly decaying error meets at n (so that it adds nothing there) while an
-/// accidental cancellation of n's own difference falls below it; the one neighbour there is at
-/// either end of the range.
-fn dip_guard(below: Option<f64>, above: Option<f64>) -> f64 {
-    match (below, above) {
-        (Some(b), Some(a)) => (a * b).sqrt(),
-        (Some(x), None) | (None, Some(x)) => x,
-        (None, None) => 0.0,
-    }
-}
-
 /// 2 / (G m*): Gamma = 2 c_n / (G m*) with the modal mass the responses use (paper Eq. 2):
 /// the beam's for the first bending mode, the projected mode's own for any other.
 pub fn gamma_per_coefficient(engine: &Engine, mode: &Mode) -> f64 {
@@ -410,98 +414,6 @@ pub fn gamma_per_coefficient(engine: &Engine, mode: &Mode) -> f64 {
         mode.modal_mass(&setup.detector)
     };
     2.0 / (setup.gravitational_constant * modal_mass)
-}
-
-/// |c_{N-n}| + |c_{N+n}| of one rotor, extrapolated from the tail of its harmonics `mags`
-/// (n = 0 ..= N/2, h = N/2) of the aliases' own parity: an odd harmonic of an even N aliases
-/// with odd ones only, which are small for a nearly half-turn-symmetric rotor (an eccentric
-/// bar) whose even tail is not. Three envelopes e_1, e_2, e_3, each the larger of two
-/// harmonics of that parity, at k_1 = k - 1, k_1 - 4, k_1 - 8 below the last one k <= h - 1.
-/// Fewer harmonics than that (N < 26): [`aliasing_short`].
-///
-/// Where the decay is steady or steepening (e_1/e_2 <= e_2/e_3: the geometric regime of a
-/// rotor well clear of the detector, |c_k| ~ q^k), |c_k| ~ e_1 q^(k - k_1) with
-/// q = (e_1/e_2)^(1/4). Where it is slowing (near contact, where |c_k| ~ k^-p e^(-k g/a) is
-/// still in its algebraic part), the geometric law would underestimate the tail: there
-/// |c_k| ~ e_1 (k_1/k)^p with the local log-log slope p of e_1 against e_2, which lies above
-/// every geometric law through the same two points (ln x <= x - 1).
-fn aliasing(mags: &[f64], n: usize, angles: usize) -> f64 {
-    let h = angles / 2;
-    let parity = (angles + n) % 2;
-    let last = if (h - 1) % 2 == parity { h - 1 } else { h - 2 };
-    if h < 13 || last < 11 {
-        return aliasing_short(mags, n, angles);
-    }
-    let pair = |k: usize| mags[k].max(mags[k - 2]);
-    let (e1, e2, e3) = (pair(last), pair(last - 4), pair(last - 8));
-    let k1 = last as f64 - 1.0;
-    tail_of(e1, e2, e3, k1, 4.0, n, angles)
-}
-
-/// The tail |c_{N-n}| + |c_{N+n}| from envelopes `e1`, `e2`, `e3` at `k1`, `k1 - step`,
-/// `k1 - 2 step`, times [`ALIASING_SAFETY`]: geometric where the decay is steady or
-/// steepening, algebraic where it slows (see [`aliasing`]).
-fn tail_of(e1: f64, e2: f64, e3: f64, k1: f64, step: f64, n: usize, angles: usize) -> f64 {
-    if e1 <= 0.0 {
-        return 0.0;
-    }
-    let images = [angles as f64 - n as f64, angles as f64 + n as f64];
-    let ratio = |a: f64, b: f64| if b > 0.0 { (a / b).min(1.0) } else { 1.0 };
-    let (r12, r23) = (ratio(e1, e2), ratio(e2, e3));
-    let tail: f64 = if r12 <= r23 {
-        let q = r12.powf(1.0 / step);
-        images.iter().map(|&k| e1 * q.powf(k - k1)).sum()
-    } else {
-        let p = (1.0 / r12).ln() / (k1 / (k1 - step)).ln();
-        images.iter().map(|&k| e1 * (k1 / k).powf(p)).sum()
-    };
-    if tail.is_finite() {
-        ALIASING_SAFETY * tail
-    } else {
-        2.0 * ALIASING_SAFETY * e1
-    }
-}
-
-/// [`aliasing`] of a short turn (h = N/2 < 13): envelopes of both parities together, pairs
-/// h - 1, h - 2; h - 3, h - 4; h - 5, h - 6 (a half-turn-symmetric rotor has even harmonics
-/// only); and below h = 7 the largest harmonic bounds the tail.
-fn aliasing_short(mags: &[f64], n: usize, angles: usize) -> f64 {
-    let h = angles / 2;
-    if h < 7 {
-        let tail = mags.iter().skip(1).fold(0.0f64, |a, &b| a.max(b));
-        return 2.0 * ALIASING_SAFETY * tail;
-    }
-    let pair = |k: usize| mags[k].max(mags[k - 1]);
-    tail_of(
-        pair(h - 1),
-        pair(h - 3),
-        pair(h - 5),
-        h as f64 - 1.5,
-        2.0,
-        n,
-        angles,
-    )
-}
-
-/// |Gamma - Gamma*| from the full rule and two embedded ones, by Richardson's argument.
-///
-/// With an error shrinking by rho per refinement, d1 = |Gamma_c - Gamma| = (rho - 1) E and
-/// d2 = |Gamma_cc - Gamma_c| = rho d1, so E = d1 / (rho - 1) with rho = d2 / d1, kept within
-/// 2 .. [`MAX_RATE`]. Where the first embedded rule is far off (d1 above [`ASYMPTOTIC`] of
-/// |Gamma|) and rho is below [`MIN_RATE`] (not converging yet) the larger difference is the
-/// indicator, and where rho is above what a steady rate explains, d1 itself.
-fn quadrature_estimate(gamma: f64, d1: f64, d2: f64) -> f64 {
-    let rho = if d1 > 0.0 { d2 / d1 } else { f64::INFINITY };
-    let richardson = d1 / (rho - 1.0).clamp(1.0, MAX_RATE - 1.0);
-    let far_off = d1 > ASYMPTOTIC * gamma;
-    let estimate = if far_off && rho < MIN_RATE {
-        d1.max(d2)
-    } else if far_off && rho > MAX_RATE {
-        d1
-    } else {
-        richardson
-    };
-    QUADRATURE_SAFETY * estimate
 }
 
 #[cfg(test)]
@@ -573,84 +485,6 @@ mod tests {
         // Without the embedded rules, only round-off and aliasing: much smaller here.
         let (plain, _) = bar_of(Setup::paper(), coarse, &d0, false);
         assert!(plain.error.iter().zip(&bar.error).all(|(p, q)| p < q));
-    }
-
-    #[test]
-    fn the_richardson_estimate_follows_the_convergence_rate() {
-        // A steady factor 16 per refinement: E = d1 / 15, times the safety factor.
-        assert!(
-            (quadrature_estimate(1.0, 1e-4, 1.6e-3) - QUADRATURE_SAFETY * 1e-4 / 15.0).abs()
-                < 1e-18
-        );
-        // Identical rules: no quadrature error.
-        assert_eq!(quadrature_estimate(1.0, 0.0, 0.0), 0.0);
-        // Far off and not converging: the larger change.
-        assert_eq!(quadrature_estimate(1.0, 0.5, 0.8), QUADRATURE_SAFETY * 0.8);
-        // Far off and faster than any steady rate: the first change itself.
-        assert_eq!(
-            quadrature_estimate(1.0, 0.5, 0.5 * 2.0 * MAX_RATE),
-            QUADRATURE_SAFETY * 0.5
-        );
-        // A steady rate faster than the cap: the cap's.
-        let capped = quadrature_estimate(1.0, 1e-6, 1e-6 * 2.0 * MAX_RATE);
-        assert!((capped - QUADRATURE_SAFETY * 1e-6 / (MAX_RATE - 1.0)).abs() < 1e-20);
-    }
-
-    #[test]
-    fn the_aliasing_tail_is_extrapolated_from_the_last_harmonics() {
-        // |c_n| = 2^-n over 64 angles (h = 32): a steady decay, so the geometric law. Harmonic
-        // n = 2 aliases with 62 and 66 (even): the envelope's top is |c_28| (the larger of
-        // 30 and 28) at k_1 = 29, q = 1/2 per harmonic.
-        let mags: Vec<f64> = (0..=32).map(|n| 0.5f64.powi(n)).collect();
-        let want = ALIASING_SAFETY
-            * 0.5f64.powi(28)
-            * (0.5f64.powf(62.0 - 29.0) + 0.5f64.powf(66.0 - 29.0));
-        assert!((aliasing(&mags, 2, 64) - want).abs() < 1e-12 * want);
-        // |c_n| = n^-3: the decay slows, so the algebraic law with the local slope, which lies
-        // above the geometric one through the same two envelope points ...
-        let mags: Vec<f64> = (0..=32).map(|n| (n.max(1) as f64).powi(-3)).collect();
-        let algebraic = aliasing(&mags, 2, 64);
-        let (e1, e2) = (mags[28], mags[24]);
-        let q = (e1 / e2).powf(0.25);
-        let geometric = ALIASING_SAFETY * e1 * (q.powf(62.0 - 29.0) + q.powf(66.0 - 29.0));
-        assert!(algebraic > geometric, "{algebraic:e} <= {geometric:e}");
-        // ... and covers the true images |c_62| + |c_66| of the n^-3 law.
-        assert!(algebraic >= 62f64.powi(-3) + 66f64.powi(-3));
-        // An eccentric bar: odd harmonics 1e-6 of the even ones. Its odd harmonics alias with
-        // odd ones only, and their bound follows the odd tail.
-        let mags: Vec<f64> = (0..=32)
-            .map(|n| 0.8f64.powi(n) * if n % 2 == 1 { 1e-6 } else { 1.0 })
-            .collect();
-        assert!(aliasing(&mags, 1, 64) < 1e-5 * aliasing(&mags, 2, 64));
-        // A short turn (16 angles, h = 8): both parities together, as pairs.
-        let mags: Vec<f64> = (0..=8).map(|n| 0.5f64.powi(n)).collect();
-        let want = ALIASING_SAFETY * 0.5f64.powi(6) * (0.5f64.powf(7.5) + 0.5f64.powf(11.5));
-        assert!((aliasing(&mags, 2, 16) - want).abs() < 1e-15 * want);
-        // Too few harmonics for a tail: the largest n >= 1 bounds it.
-        assert_eq!(
-            aliasing(&[5.0, 1.0, 3.0, 2.0], 1, 6),
-            2.0 * ALIASING_SAFETY * 3.0
-        );
-        // A flat spectrum and none at all.
-        assert_eq!(aliasing(&[1.0; 33], 2, 64), ALIASING_SAFETY * 2.0);
-        assert_eq!(aliasing(&[0.0; 33], 2, 64), 0.0);
-    }
-
-    #[test]
-    fn the_dip_guard_interpolates_the_neighbours_geometrically() {
-        // A smooth decay by 10 per two harmonics: the guard meets the harmonic's own estimate.
-        assert!((dip_guard(Some(1e-4), Some(1e-6)) - 1e-5).abs() < 1e-18);
-        assert_eq!(dip_guard(None, Some(3e-7)), 3e-7);
-        assert_eq!(dip_guard(Some(2.0), None), 2.0);
-        assert_eq!(dip_guard(None, None), 0.0);
-    }
-
-    #[test]
-    fn the_neighbourhood_keeps_the_parity_and_the_range() {
-        assert_eq!(neighbourhood(&[2, 4], 32), vec![2, 4, 6]);
-        assert_eq!(neighbourhood(&[1], 32), vec![1, 3]);
-        assert_eq!(neighbourhood(&[31, 2], 32), vec![2, 4, 29, 31]);
-        assert_eq!(neighbourhood(&[], 32), Vec::<usize>::new());
     }
 
     #[test]

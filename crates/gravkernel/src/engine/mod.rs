@@ -4,6 +4,7 @@
 //!
 //! Depends on the kernel, the setup, the geometry, the detector and the numerics.
 
+mod aliasing_tail;
 pub mod body_field;
 pub mod bounded_series;
 mod closed_form;
@@ -13,6 +14,7 @@ pub mod field;
 pub mod grid;
 mod mirror_fold;
 pub mod precision_guard;
+mod quadrature_indicator;
 pub mod response;
 pub mod rotor_forces;
 pub mod roundoff;
