@@ -181,7 +181,8 @@ class RotorSeries:
 
         The peak is ``sum_n w_n |c_n|``, the most the series can reach (and its value where
         the harmonics come into phase, as a bar's do facing the detector). Estimated from the
-        decay of the top harmonics, extrapolated past N/2 with a safety factor of 2
+        decay of the top harmonics, extrapolated past N/2: 4 times the tail's sum (the most
+        the missing harmonics and their aliases can add), times a safety factor of 4
         (docs/design.md#the-rotorseries-interpolation-bound); ``inf`` when they do not decay.
         """
         return float(self._bound[0])
@@ -311,7 +312,9 @@ def rotor_series(
         Largest interpolation bound accepted, a fraction of the peak, for values and slopes
         alike; 1e-6 by default. ``None`` keeps N = ``resolution.angles`` exactly (the series
         of earlier versions, bit for bit). When the resolution's N already meets the
-        tolerance, the series are those of ``tolerance=None``.
+        tolerance and the series of N/2 angles confirms its bounds (its own bounds covered
+        its error), the series are those of ``tolerance=None``; an odd N is confirmed by
+        doubling.
 
     Returns
     -------

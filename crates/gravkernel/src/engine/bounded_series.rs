@@ -6,7 +6,10 @@ use super::sweep::Engine;
 use crate::error::{Error, Result};
 use crate::limits::MAX_ANGLES;
 use crate::numerics::RotorSeries;
-use std::sync::atomic::AtomicBool;
+use num_complex::Complex64;
+use realfft::RealFftPlanner;
+use std::f64::consts::TAU;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The interpolation tolerance of [`Engine::rotor_series_within`] that gravpy uses when the
 /// caller names none: 1e-6 of the peak, for values and slopes.
@@ -50,8 +53,11 @@ impl BoundedSeries {
 impl Engine {
     /// Each rotor's series at `d0` whose interpolation bound ([`RotorSeries::interpolation_error`],
     /// values and slopes) is at most `tolerance` of the peak: the resolution's angle count,
-    /// doubled until every rotor meets it. When the first count meets it, the series are
-    /// exactly [`Engine::rotor_series`]'s. A doubling that would pass [`MAX_ANGLES`], the hard
+    /// doubled until every rotor meets it. A count's bounds are accepted once the bounds of
+    /// the count one doubling coarser covered that series' error measured against it: for
+    /// the first count that is the series of half its angles (an odd count, or one that
+    /// cannot be halved, is confirmed by doubling). When the first count is so confirmed,
+    /// the series are exactly [`Engine::rotor_series`]'s. A doubling that would pass [`MAX_ANGLES`], the hard
     /// cap on interactions per distance or the time budget is not made: the result then
     /// holds the finest series computed, [`BoundedSeries::meets_tolerance`] is false and
     /// [`BoundedSeries::stopped_by`] says which limit stopped it.
@@ -77,28 +83,40 @@ impl Engine {
             });
         }
         let mut series = self.rotor_series_cancellable(d0, cancel)?;
-        let mut coarser: Option<Vec<RotorSeries>> = None;
+        // The first count's bounds are confirmed as every later count's are, by the series
+        // one doubling coarser: half the count (half the cost of these). Without it (an odd
+        // count, or one too small to halve) they are confirmed by doubling instead.
+        let mut coarser = if series.iter().all(|s| s.meets_tolerance(tolerance)) {
+            self.halved(d0, series[0].samples(), cancel)?
+        } else {
+            None
+        };
         loop {
             let within = series.iter().all(|s| s.meets_tolerance(tolerance));
             // The model of the tail can miss structure beyond N/2 that the kept harmonics do
             // not show, so the bounds are trusted only once the bounds one doubling coarser
             // covered that series' error, measured exactly against these.
-            let confirmed = within
-                && coarser
-                    .as_ref()
-                    .is_none_or(|c| bounds_cover_measured_error(c, &series));
-            if within && confirmed {
+            let covered = match (&coarser, within) {
+                (Some(c), true) => Some(bounds_cover_measured_error(c, &series, cancel)?),
+                _ => None,
+            };
+            if covered == Some(true) {
                 return Ok(BoundedSeries {
                     series,
                     tolerance,
                     stopped_by: None,
                 });
             }
-            let why = if within {
-                "bounds under the tolerance but not yet confirmed (the coarser series' bound \
-                 fell short of its measured error)"
-            } else {
-                "bounds over the tolerance"
+            let why = match covered {
+                Some(_) => {
+                    "bounds under the tolerance but not yet confirmed (the coarser series' bound \
+                     fell short of its measured error)"
+                }
+                None if within => {
+                    "bounds under the tolerance but not yet confirmed (no coarser series to \
+                     check them against)"
+                }
+                None => "bounds over the tolerance",
             };
             let angles = 2 * series[0].samples();
             let finer = if angles > MAX_ANGLES {
@@ -130,6 +148,28 @@ impl Engine {
         }
     }
 
+    /// The series of half of `samples` angles (the coarser series that confirms the first
+    /// count's bounds), or `None` when `samples` is odd, or half of it is below a valid count
+    /// or over a cap.
+    fn halved(
+        &self,
+        d0: f64,
+        samples: usize,
+        cancel: &AtomicBool,
+    ) -> Result<Option<Vec<RotorSeries>>> {
+        if !samples.is_multiple_of(2) {
+            return Ok(None);
+        }
+        match self
+            .with_angles(samples / 2)
+            .and_then(|engine| engine.rotor_series_cancellable(d0, cancel))
+        {
+            Ok(series) => Ok(Some(series)),
+            Err(Error::TooLarge { .. } | Error::OutOfRange { .. }) => Ok(None),
+            Err(other) => Err(other),
+        }
+    }
+
     /// The same engine sampling `angles` angles per turn (the clouds and nodes do not depend
     /// on it), checked against the resolution's hard caps.
     fn with_angles(&self, angles: usize) -> Result<Engine> {
@@ -146,20 +186,167 @@ impl Engine {
 /// rounding grows with the harmonic number, to about 1e-12 of its peak at N = 4096).
 const ROUNDING_ALLOWANCE: f64 = 1e-11;
 
-/// Whether each coarse series' bounds cover its error between its samples, measured at its
-/// mid-sample angles against the twice-as-fine series (exact there up to its own, far smaller,
-/// error: those angles are its odd samples).
-fn bounds_cover_measured_error(coarse: &[RotorSeries], fine: &[RotorSeries]) -> bool {
-    coarse.iter().zip(fine).all(|(c, f)| {
-        let n = c.samples();
+/// Whether each coarse series' bounds cover its error, measured at the fine series' samples
+/// against it (the fine series is the force there, up to rounding; for twice the count those
+/// are the coarse series' samples and its mid-sample angles). Both series are evaluated on
+/// that grid by one inverse FFT of their difference, values and slopes: O(N log N) per rotor
+/// (evaluating both in full at every angle was O(N^2), 1.6e9 multiply-adds per rotor at
+/// N = 32768), and the cancel flag is polled between rotors.
+fn bounds_cover_measured_error(
+    coarse: &[RotorSeries],
+    fine: &[RotorSeries],
+    cancel: &AtomicBool,
+) -> Result<bool> {
+    let mut planner = RealFftPlanner::<f64>::new();
+    for (c, f) in coarse.iter().zip(fine) {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
+        let Some((values, slopes)) = difference_on_samples(c, f, &mut planner) else {
+            return Ok(false);
+        };
         let bound = c.interpolation_error();
-        let (peak, slope_peak) = (c.peak(), c.slope_peak());
-        (0..n).all(|j| {
-            let phi = std::f64::consts::TAU * (j as f64 + 0.5) / n as f64;
-            let (v, dv) = c.eval_with_derivative(phi);
-            let (w, dw) = f.eval_with_derivative(phi);
-            (v - w).abs() <= (bound.value + ROUNDING_ALLOWANCE) * peak
-                && (dv - dw).abs() <= (bound.derivative + ROUNDING_ALLOWANCE) * slope_peak
+        let value_limit = (bound.value + ROUNDING_ALLOWANCE) * c.peak();
+        let slope_limit = (bound.derivative + ROUNDING_ALLOWANCE) * c.slope_peak();
+        let within = |d: &Vec<f64>, limit: f64| d.iter().all(|x| x.abs() <= limit);
+        if !(within(&values, value_limit) && within(&slopes, slope_limit)) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
+/// (S_c - S_f, dS_c/dphi - dS_f/dphi) at the M sample angles of `fine` (absolute angles
+/// 2 pi m / M - offset), from one inverse real FFT each. `None` when `coarse` holds harmonics
+/// `fine` cannot (a count over the fine one's, or an odd fine count), or the FFT fails.
+fn difference_on_samples(
+    coarse: &RotorSeries,
+    fine: &RotorSeries,
+    planner: &mut RealFftPlanner<f64>,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let m = fine.samples();
+    let h = m / 2;
+    if !m.is_multiple_of(2) || coarse.max_harmonic() > h {
+        return None;
+    }
+    // The series' weights: 1 for c_0 and an even count's Nyquist harmonic, 2 for the others.
+    let weighted = |s: &RotorSeries, n: usize| {
+        let w = if n == 0 || (s.samples().is_multiple_of(2) && n == s.samples() / 2) {
+            1.0
+        } else {
+            2.0
+        };
+        s.harmonic(n).map_or(Complex64::new(0.0, 0.0), |c| w * c)
+    };
+    // The fine samples sit at own angles 2 pi m / M, absolute angles 2 pi m / M - offset.
+    let start = -(fine.phase_offset() % TAU);
+    // d(start + 2 pi m / M) = Re sum_n b_n e^{2 pi i n m / M}, b_n = (weighted difference)
+    // e^{i n start}; the inverse real FFT sums X_0 + 2 Re sum X_n e^{..} + X_h (-1)^m.
+    let b: Vec<Complex64> = (0..=h)
+        .map(|n| {
+            (weighted(coarse, n) - weighted(fine, n)) * Complex64::from_polar(1.0, n as f64 * start)
         })
-    })
+        .collect();
+    let spectrum = |b_n: &dyn Fn(usize) -> Complex64| -> Vec<Complex64> {
+        (0..=h)
+            .map(|n| {
+                let x = b_n(n);
+                if n == 0 || n == h {
+                    Complex64::new(x.re, 0.0)
+                } else {
+                    0.5 * x
+                }
+            })
+            .collect()
+    };
+    let inverse = planner.plan_fft_inverse(m);
+    let grid = |mut x: Vec<Complex64>| {
+        let mut out = inverse.make_output_vec();
+        inverse.process(&mut x, &mut out).ok().map(|()| out)
+    };
+    let values = grid(spectrum(&|n| b[n]))?;
+    let slopes = grid(spectrum(&|n| Complex64::new(0.0, n as f64) * b[n]))?;
+    Some((values, slopes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Resolution, Setup};
+
+    /// A series of `samples` angles with coefficients falling as 0.8^n, phases spread.
+    fn decaying(samples: usize, offset: f64) -> RotorSeries {
+        let own: Vec<Complex64> = (0..=samples / 2)
+            .map(|n| Complex64::from_polar(0.8f64.powi(n as i32), 0.7 * n as f64))
+            .collect();
+        RotorSeries::new(&own, samples, offset).unwrap()
+    }
+
+    #[test]
+    fn the_difference_by_fft_is_the_direct_one_at_every_fine_sample() {
+        let mut planner = RealFftPlanner::<f64>::new();
+        for (n, offset) in [(16, 0.0), (16, 2.3), (17, -40.1), (64, 1e5)] {
+            let (coarse, fine) = (decaying(n, offset), decaying(2 * n, offset));
+            let (values, slopes) = difference_on_samples(&coarse, &fine, &mut planner).unwrap();
+            for (m, (v, s)) in values.iter().zip(&slopes).enumerate() {
+                let phi = TAU * m as f64 / (2 * n) as f64 - offset % TAU;
+                let (a, da) = coarse.eval_with_derivative(phi);
+                let (b, db) = fine.eval_with_derivative(phi);
+                assert!(
+                    (v - (a - b)).abs() < 1e-12,
+                    "N = {n}, m = {m}: {v} vs {}",
+                    a - b
+                );
+                assert!(
+                    (s - (da - db)).abs() < 1e-11,
+                    "N = {n}, m = {m}: {s} vs {}",
+                    da - db
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_check_is_cheap_at_the_largest_counts_and_cancellable() {
+        // N = 32768 against 65536: evaluating both in full at every angle was 1.6e9
+        // multiply-adds per rotor, uncancellable.
+        let coarse = vec![decaying(32_768, 0.4); 2];
+        let fine = vec![decaying(65_536, 0.4); 2];
+        assert!(bounds_cover_measured_error(&coarse, &fine, &AtomicBool::new(false)).unwrap());
+        assert_eq!(
+            bounds_cover_measured_error(&coarse, &fine, &AtomicBool::new(true)),
+            Err(Error::Interrupted)
+        );
+    }
+
+    #[test]
+    fn the_first_count_is_confirmed_too() {
+        // Far from contact 64 angles meet 1e-6; the series one halving coarser confirms them
+        // (its bound covers its error against them), so they are kept as computed.
+        let engine = Engine::new(Setup::paper(), Resolution::default()).unwrap();
+        let far = engine.rotor_series_within(0.5, 1e-6).unwrap();
+        assert!(far.meets_tolerance());
+        assert_eq!(far.series, engine.rotor_series(0.5).unwrap());
+        let halved = engine.with_angles(32).unwrap().rotor_series(0.5).unwrap();
+        let never = AtomicBool::new(false);
+        assert!(bounds_cover_measured_error(&halved, &far.series, &never).unwrap());
+        // An odd first count cannot be halved: it is confirmed by doubling, and the first
+        // count was accepted unconfirmed.
+        let odd = Engine::new(
+            Setup::paper(),
+            Resolution {
+                angles: 65,
+                ..Resolution::default()
+            },
+        )
+        .unwrap();
+        assert!(odd
+            .rotor_series(0.5)
+            .unwrap()
+            .iter()
+            .all(|s| s.meets_tolerance(1e-6)));
+        let bounded = odd.rotor_series_within(0.5, 1e-6).unwrap();
+        assert!(bounded.meets_tolerance(), "{:?}", bounded.stopped_by);
+        assert_eq!(bounded.samples(), 130);
+    }
 }

@@ -1,13 +1,19 @@
-//! Whether any two holes of a disc overlap, in O(n) expected time (issue 23, item 2: the
-//! pairwise check took 19.7 s for 20 000 holes), and cancellable.
+//! Whether any two holes of a disc overlap, in O(n) expected time on every input (issue 23,
+//! item 2: the pairwise check took 19.7 s for 20 000 holes), and cancellable.
 //!
 //! A hierarchical grid: a hole of radius r in [2^L, 2^(L+1)) sits at level L, in the grid of
 //! cells 2^(L+2) wide, which exceeds the distance of the centres of any two overlapping holes
 //! of level L or below (their radii sum to less than 2^(L+2)). So a hole meets every hole of
 //! its own level or above that it overlaps among the 3 x 3 cells around its own at that level;
-//! each pair is found from its smaller hole. Holes that do not overlap have disjoint areas, so
-//! a 3 x 3 block of level L holds at most about 60 holes of that level: the work per hole is
-//! bounded by the number of levels in use.
+//! each pair is found from its smaller hole.
+//!
+//! Holes that do not overlap have disjoint areas, so one cell holds at most 11 holes of its
+//! level (discs of radius >= 2^L centred in a square of side 4 * 2^L lie in one of side
+//! 6 * 2^L: 36 / pi < 12). A cell holding more proves an overlap, found among a few of its
+//! holes; the search stops there, and at the first overlap it meets. Before it stops every
+//! cell holds a bounded number of holes of its level, so the work per hole is bounded by the
+//! number of levels in use, whatever the input (20 000 coincident holes compared 2e8 pairs
+//! when the search went on to name the pair a pairwise loop names first).
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,6 +28,11 @@ const HOLES_PER_POLL: usize = 256;
 /// inside i64 (a hole 2^-60 of the disc's size is far below any rule's resolution anyway).
 const DEEPEST_LEVEL_BELOW_DISC: i32 = 60;
 
+/// Holes of a cell's own level that prove an overlap among them. The packing bound is 11;
+/// 16 discs (area 16 pi > 50 of their radius squared, in 36) overlap by far more than any
+/// rounding of the gaps, so the pairs among the first 16 of a crowded cell name one for sure.
+const CROWDED: usize = 16;
+
 /// Two holes that overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Overlap {
@@ -33,8 +44,8 @@ pub(super) struct Overlap {
     pub gap: f64,
 }
 
-/// The first overlapping pair of `holes`, as the pairwise loop over (later, earlier) met it,
-/// or `None`. The holes must have finite, positive radii
+/// An overlapping pair of `holes` (the first the grid meets, not necessarily the pairwise
+/// loop's first), or `None` when no two overlap. The holes must have finite, positive radii
 /// and finite centres inside a disc of radius `disc_radius` (checked before). Stops with
 /// [`Error::Interrupted`] soon after `cancel` is set.
 pub(super) fn first_overlap(
@@ -42,7 +53,7 @@ pub(super) fn first_overlap(
     disc_radius: f64,
     cancel: &AtomicBool,
 ) -> Result<Option<Overlap>> {
-    search(holes, disc_radius, cancel).map(|(first, _)| first)
+    search(holes, disc_radius, cancel).map(|(found, _)| found)
 }
 
 /// [`first_overlap`], and how many pairs it compared (for the tests of its cost).
@@ -77,10 +88,36 @@ fn search(
         let (p, q) = (centre(a), centre(b));
         (p[0] - q[0]).hypot(p[1] - q[1]) - a.radius - b.radius
     };
-    // Of all overlapping pairs, the one the pairwise loop named first: the smallest later
-    // hole, then the smallest earlier one.
-    let mut first: Option<Overlap> = None;
+    let pair = |i: usize, j: usize, gap: f64| Overlap {
+        later: i.max(j),
+        earlier: i.min(j),
+        gap,
+    };
     let mut compared = 0;
+    // A crowded cell proves an overlap: name one found among its first CROWDED holes. The
+    // merged deepest level is left out (its holes may be far smaller than its cells, so no
+    // packing bound holds there); the search below finds its overlaps.
+    let mut crowded: Vec<&Vec<usize>> = grid
+        .iter()
+        .filter(|((level, _, _), members)| *level > shallowest && members.len() >= CROWDED)
+        .map(|(_, members)| members)
+        .collect();
+    // The HashMap's order is random: the lowest indices first, so the pair named is the same
+    // on every run.
+    crowded.sort_unstable_by_key(|members| members[0]);
+    if let Some(members) = crowded.first() {
+        let few = &members[..CROWDED];
+        for (a, &i) in few.iter().enumerate() {
+            for &j in &few[..a] {
+                compared += 1;
+                let g = gap(&holes[i], &holes[j]);
+                if g < 0.0 {
+                    return Ok((Some(pair(i, j, g)), compared));
+                }
+            }
+        }
+        // Only rounding past all belief gets here: the search below is still right.
+    }
     for (i, hole) in holes.iter().enumerate() {
         if i % HOLES_PER_POLL == 0 && cancel.load(Ordering::Relaxed) {
             return Err(Error::Interrupted);
@@ -93,29 +130,23 @@ fn search(
                 for dy in -1..=1i64 {
                     let key = (level, cx.saturating_add(dx), cy.saturating_add(dy));
                     for &j in grid.get(&key).map_or(&[][..], Vec::as_slice) {
-                        // A pair of one level is met from both holes: counted once.
+                        // A pair of one level is met from both holes: compared once.
                         if j == i || (levels[j] == own && j < i) {
                             continue;
                         }
                         compared += 1;
                         let g = gap(hole, &holes[j]);
                         if g < 0.0 {
-                            let pair = Overlap {
-                                later: i.max(j),
-                                earlier: i.min(j),
-                                gap: g,
-                            };
-                            let key = |o: &Overlap| (o.later, o.earlier);
-                            if first.is_none_or(|f| key(&pair) < key(&f)) {
-                                first = Some(pair);
-                            }
+                            // One pair is all the error needs, and going on to name the
+                            // pairwise loop's first is what made crowded input quadratic.
+                            return Ok((Some(pair(i, j, g)), compared));
                         }
                     }
                 }
             }
         }
     }
-    Ok((first, compared))
+    Ok((None, compared))
 }
 
 #[cfg(test)]
@@ -149,8 +180,16 @@ mod tests {
             .map(|o| (o.later, o.earlier))
     }
 
+    /// Whether the pair named truly overlaps.
+    fn overlaps(holes: &[Hole], (later, earlier): (usize, usize)) -> bool {
+        let centre = |h: &Hole| [h.distance * h.angle.cos(), h.distance * h.angle.sin()];
+        let (a, b) = (&holes[later], &holes[earlier]);
+        let (p, q) = (centre(a), centre(b));
+        later > earlier && (p[0] - q[0]).hypot(p[1] - q[1]) < a.radius + b.radius
+    }
+
     #[test]
-    fn the_grid_names_the_pair_the_pairwise_loop_named() {
+    fn the_grid_finds_an_overlap_exactly_when_the_pairwise_loop_does() {
         // Radii over five octaves, a big hole among small ones, holes on one radial line (one
         // x for all, which defeats a sweep along x), overlapping and not.
         let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -169,7 +208,18 @@ mod tests {
                     hole(radius, 0.1 + 0.8 * uniform(), angle)
                 })
                 .collect();
-            assert_eq!(found(&holes), pairwise(&holes), "case {case}: {holes:?}");
+            let (grid, reference) = (found(&holes), pairwise(&holes));
+            assert_eq!(
+                grid.is_some(),
+                reference.is_some(),
+                "case {case}: {holes:?}"
+            );
+            if let Some(named) = grid {
+                assert!(
+                    overlaps(&holes, named),
+                    "case {case}: {named:?} of {holes:?}"
+                );
+            }
         }
         let big_among_small = vec![
             hole(0.001, 0.5, 0.0),
@@ -198,6 +248,33 @@ mod tests {
             .collect();
         let cancel = AtomicBool::new(true);
         assert_eq!(first_overlap(&holes, 1.0, &cancel), Err(Error::Interrupted));
+    }
+
+    #[test]
+    fn crowded_holes_stop_the_search_at_once() {
+        // 20 000 coincident holes all fall in one cell: the search that went on to name the
+        // pairwise loop's first pair compared 2e8 pairs (9.3 s). The same at the merged
+        // deepest level (no packing bound there), and coincident holes behind 20 000 small
+        // ones spread over the disc, each of which meets the crowded cell's level.
+        let coincident = vec![hole(1e-3, 0.5, 1.0); 20_000];
+        let tiny = vec![hole(1e-300, 0.5, 1.0); 20_000];
+        let mut behind: Vec<Hole> = (0..20_000)
+            .map(|i| hole(1e-4, 0.2 + 3e-3 * (i / 200) as f64, (i % 200) as f64 * 0.03))
+            .collect();
+        behind.extend(vec![hole(0.02, 0.5, 1.0); 20_000]);
+        for holes in [coincident, tiny, behind] {
+            let (found, compared) = search(&holes, 1.0, &AtomicBool::new(false)).unwrap();
+            let named = found.map(|o| (o.later, o.earlier)).unwrap();
+            assert!(overlaps(&holes, named), "{named:?}");
+            assert!(compared < 20 * holes.len(), "{compared} pairs compared");
+        }
+        let (_, compared) = search(
+            &vec![hole(1e-3, 0.5, 1.0); 20_000],
+            1.0,
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        assert!(compared <= CROWDED * CROWDED, "{compared} pairs compared");
     }
 
     #[test]
