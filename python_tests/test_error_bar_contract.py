@@ -37,12 +37,12 @@ MIN_DECIDED = 40
 MIN_SETUPS = 8
 
 
-#: Tightness the bar holds on this seed today (17.1 and 4.8 %), with a margin: a regression
+#: Tightness the bar holds on this seed today (11 and 3.9 %), with a margin: a regression
 #: guard. The contract's own 10 and 2 % hold on the seed the estimator was tuned on (23:
 #: `benches/error_bar.py --contract-only --setups 50 --model 1d --most-angles 512`), not yet here
 #: (issue 23 stays open for them: test_the_default_error_bar_is_as_tight_as_the_contract_asks).
-GUARD_MEDIAN_RATIO = 20.0
-GUARD_FRACTION_ABOVE_1000 = 0.06
+GUARD_MEDIAN_RATIO = 15.0
+GUARD_FRACTION_ABOVE_1000 = 0.05
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +64,7 @@ def test_the_default_error_bar_covers_every_regime(summary: Summary) -> None:
     assert summary.above_1000 <= GUARD_FRACTION_ABOVE_1000, format_summary(summary)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 23: median 17.1 and 4.8 % above 1000x on this seed")
+@pytest.mark.xfail(strict=True, reason="issue 23: median 11 and 3.9 % above 1000x on this seed")
 def test_the_default_error_bar_is_as_tight_as_the_contract_asks(summary: Summary) -> None:
     assert summary.median_ratio <= MAX_MEDIAN_RATIO, format_summary(summary)
     assert summary.above_1000 <= MAX_FRACTION_ABOVE_1000, format_summary(summary)

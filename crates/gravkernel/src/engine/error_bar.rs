@@ -8,7 +8,7 @@
 //!   the far field, where the n = 2 force falls as d0^-6 while the summed terms fall as d0^-2;
 //! - angular aliasing: harmonic n of N samples also holds harmonics N - n and N + n,
 //!   extrapolated from the resolved tail of their parity, geometrically or, where its decay
-//!   slows (near contact), algebraically ([`super::aliasing_tail`]);
+//!   slows (near contact), algebraically (`aliasing_tail.rs`);
 //! - bar, body and detector quadrature: two embedded lower-order rules (one step coarser on
 //!   every spatial axis, then one more) estimate the full rule's error by Richardson's
 //!   argument. Where a turning point body passes the detector nearer than half the detector's
@@ -44,12 +44,12 @@ pub const ASYMPTOTIC: f64 = 1e-1;
 /// Largest convergence factor per level the Richardson estimate believes: 2^(2p) of a
 /// composite Gauss rule of order 6, the default's, per halving of its cells. An axis of one
 /// cell that drops a Gauss point per level is held to the rate its gap allows
-/// ([`order_drop_rate`]). A single cap of 64 made the bar of a converged far-field result up to
+/// (`order_drop_rate`). A single cap of 64 made the bar of a converged far-field result up to
 /// 64 times the error.
 pub const MAX_RATE: f64 = 4096.0;
 
 /// Largest convergence factor per level believed of an axis of one cell that drops a Gauss
-/// point per level, unless its gap allows more ([`order_drop_rate`]): 2^(2p) of order 3, the
+/// point per level, unless its gap allows more (`order_drop_rate`): 2^(2p) of order 3, the
 /// default's cross-sections.
 pub const ORDER_DROP_RATE: f64 = 64.0;
 

@@ -14,15 +14,20 @@ use crate::setup::Setup;
 /// d2 = |Gamma_cc - Gamma_c| = rho d1, so E = d1 / (rho - 1) with rho = d2 / d1, kept within
 /// 2 .. `cap` (the fastest rate the rules can show there, [`order_drop_rate`]). Where the
 /// first embedded rule is far off (d1 above [`ASYMPTOTIC`] of |Gamma|) and rho is below
-/// [`MIN_RATE`] (not converging yet) the larger difference is the indicator, and where rho is
-/// above the cap, d1 itself.
+/// [`MIN_RATE`] (not converging yet), the larger of d1 and d2 but at most d1 / (rho - 1) kept
+/// within d1 .. 4 d1, and where rho is above the cap, d1 itself.
 pub(super) fn quadrature_estimate(gamma: f64, d1: f64, d2: f64, cap: f64) -> f64 {
     let cap = cap.clamp(2.0, MAX_RATE);
     let rho = if d1 > 0.0 { d2 / d1 } else { f64::INFINITY };
     let richardson = d1 / (rho - 1.0).clamp(1.0, cap - 1.0);
     let far_off = d1 > ASYMPTOTIC * gamma;
     let estimate = if far_off && rho < MIN_RATE {
-        d1.max(d2)
+        // Not converging yet: the larger change, but no more than Richardson without the
+        // reduction below d1 that a converged rate would justify. The coarser change d2 = rho d1
+        // is not the full rule's error where the rules do converge (3 d2 was 30 to 67 times it
+        // for a bar 3 mm from the detector); where they barely move or diverge (round-off noise
+        // far away, rho near 1) it is kept.
+        d1.max(d2).min(d1 / (rho - 1.0).clamp(0.25, 1.0))
     } else if far_off && rho > cap {
         d1
     } else {
@@ -119,11 +124,13 @@ mod tests {
         );
         // Identical rules: no quadrature error.
         assert_eq!(quadrature_estimate(1.0, 0.0, 0.0, MAX_RATE), 0.0);
-        // Far off and not converging: the larger change.
-        assert_eq!(
-            quadrature_estimate(1.0, 0.5, 0.8, MAX_RATE),
-            QUADRATURE_SAFETY * 0.8
-        );
+        // Far off and not converging: the larger change, but at most d1 / (rho - 1) within
+        // d1 .. 4 d1: the first change where the rules converge (rho = 3), the second where
+        // they barely move (rho = 1.6, 1.1) or diverge (rho = 0.2: the first).
+        let far = |d2: f64| quadrature_estimate(1.0, 0.5, d2, MAX_RATE) / QUADRATURE_SAFETY;
+        for (d2, want) in [(1.5, 0.5), (0.8, 0.8), (0.55, 0.55), (0.1, 0.5)] {
+            assert!((far(d2) - want).abs() < 1e-15, "{d2}: {}", far(d2));
+        }
         // Far off and faster than any steady rate: the first change itself.
         assert_eq!(
             quadrature_estimate(1.0, 0.5, 0.5 * 2.0 * MAX_RATE, MAX_RATE),

@@ -58,7 +58,7 @@ impl InterpolationError {
     /// half-turn-symmetric rotor or a dip of the spectrum do not fake a decay). The decay per
     /// harmonic is q = (E_4 / E_3)^(1 / (k_4 - k_3)) between the maxima of the last two
     /// blocks, and the tail |c_k| ~ E_4 q^(k - k_4) is summed in closed form, times
-    /// [`SAFETY`]. Harmonics that stop decaying there give an infinite bound; a top block at
+    /// `SAFETY`. Harmonics that stop decaying there give an infinite bound; a top block at
     /// the rounding floor bounds the error by its own noise.
     pub fn of(coefficients: &[Complex64], samples: usize) -> Self {
         let h = coefficients.len().saturating_sub(1);
