@@ -3,7 +3,8 @@
 //! 1. `kernel`: the force kernel alone (`kernel::modal_sum`), one bar at paper resolution
 //!    (396 point masses, App. B) against the 3D (576 nodes) and 1D (144 nodes) detector, in
 //!    point-pair interactions per second; `modal_sum` (the dispatched fastest path) and each
-//!    `KernelPath` the CPU supports. Single-threaded.
+//!    `KernelPath` the CPU supports, each beside its Yukawa twin (`yukawa/...`, alpha = 1,
+//!    lambda = 0.1 m) on the same work. Single-threaded.
 //! 2. `distance`: one full distance, `Engine::bar_coefficients(0.3)` plus the responses of all
 //!    8 configurations for n = 2 and 4, at paper and converged resolution.
 //! 3. `table2`: the whole Table 2 job: 31 distances 0.30..0.60 m at converged resolution, and
@@ -14,7 +15,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
-use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes};
+use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes, YukawaLaw};
 use gravkernel::*;
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -63,6 +64,13 @@ fn bench_kernel(c: &mut Criterion) {
             format!("modal_sum/{label}/{}x{}", cloud.len(), nodes.len()),
             |b| b.iter(|| kernel::modal_sum(black_box(&packed), black_box(&cloud))),
         );
+        // The same work under a Yukawa law (alpha = 1, lambda = 0.1 m): its own loop, with
+        // the vectorised exponential.
+        let law = YukawaLaw::whole(1.0, 0.1);
+        group.bench_function(
+            format!("yukawa/modal_sum/{label}/{}x{}", cloud.len(), nodes.len()),
+            |b| b.iter(|| kernel::modal_sum_yukawa(black_box(&packed), black_box(&cloud), law)),
+        );
         // Each code path this CPU supports (`modal_sum` above runs the fastest one).
         for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
             if path.is_supported() {
@@ -71,6 +79,24 @@ fn bench_kernel(c: &mut Criterion) {
                     |b| {
                         b.iter(|| {
                             kernel::modal_sum_with(path, black_box(&packed), black_box(&cloud))
+                        })
+                    },
+                );
+                group.bench_function(
+                    format!(
+                        "yukawa/{}/{label}/{}x{}",
+                        path.name(),
+                        cloud.len(),
+                        nodes.len()
+                    ),
+                    |b| {
+                        b.iter(|| {
+                            kernel::modal_sum_yukawa_with(
+                                path,
+                                black_box(&packed),
+                                black_box(&cloud),
+                                law,
+                            )
                         })
                     },
                 );

@@ -133,6 +133,7 @@ pub fn geometry(input: GeometryInput) {
         bodies,
         gravitational_constant: gravkernel::G_CODATA_2018,
         misalignment: input.misalignment,
+        yukawa: None,
     };
     let c = |i: usize| {
         AxisRule::new(

@@ -35,3 +35,5 @@ mod mirrors;
 mod paper_numbers;
 mod support;
 mod symmetry;
+mod yukawa;
+mod yukawa_kernel;

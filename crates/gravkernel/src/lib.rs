@@ -115,13 +115,18 @@ pub mod setup;
 ///   G S (paper Eq. 1). [`modal_sum_with`](low_level::modal_sum_with) forces a
 ///   [`KernelPath`](low_level::KernelPath), and [`modal_sum_reference`](low_level::modal_sum_reference)
 ///   is the plain double loop the paths are tested against.
+/// - [`modal_sum_yukawa`](low_level::modal_sum_yukawa) and its `_with` and `_reference`
+///   twins are the same sums under a [`YukawaLaw`](low_level::YukawaLaw), the Newton factor
+///   1/r^3 times newton + alpha (1 + r/lambda) e^(-r/lambda); [`exp_neg`](low_level::exp_neg)
+///   is the exponential they evaluate (docs/design.md#yukawa-interaction).
 /// - [`cached_pool_sizes`](low_level::cached_pool_sizes) shows the pools
 ///   [`with_threads`] keeps, and [`live_pool_threads`](low_level::live_pool_threads) how many
 ///   of their threads (and of evicted pools' not yet joined) run (feature `parallel`).
 pub mod low_level {
     pub use crate::kernel::{
-        field_over_g, modal_sum, modal_sum_reference, modal_sum_with, KernelPath, PackedNodes,
-        LANES,
+        exp_neg, exp_neg_with, field_over_g, field_over_g_yukawa, modal_sum, modal_sum_reference,
+        modal_sum_under, modal_sum_with, modal_sum_yukawa, modal_sum_yukawa_reference,
+        modal_sum_yukawa_with, KernelPath, PackedNodes, YukawaLaw, EXP_UNDERFLOW, LANES,
     };
     #[cfg(feature = "parallel")]
     pub use crate::parallel::{
@@ -132,9 +137,9 @@ pub mod low_level {
 pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};
 pub use engine::DEFAULT_SERIES_TOLERANCE;
 pub use engine::{
-    all_configurations, all_names, body_field, body_field_limited, gravitational_wave_power,
-    BoundedSeries, Configuration, Direction, Engine, ErrorBar, FieldLimits, FieldSource, Response,
-    ResponseGrid, Sweep, SweepGrid,
+    all_configurations, all_names, body_field, body_field_limited, body_field_yukawa,
+    gravitational_wave_power, BoundedSeries, Configuration, Direction, Engine, ErrorBar,
+    FieldLimits, FieldSource, Response, ResponseGrid, Sweep, SweepGrid,
 };
 pub use error::{Error, Result};
 pub use geometry::{Bar, Body, BodyShape, Hole, PointCloud};
@@ -146,7 +151,7 @@ pub use numerics::{
 pub use parallel::with_threads;
 #[cfg(feature = "schema")]
 pub use setup::setup_json_schema;
-pub use setup::{Setup, SetupSpec, G_CODATA_2018};
+pub use setup::{Setup, SetupSpec, Yukawa, G_CODATA_2018};
 /// The linear-algebra and complex-number crates of the public signatures (e.g.
 /// [`PointCloud::place_into`] takes a `nalgebra::Vector3`), so that an embedder needs no
 /// dependency of its own on them, nor has to match their versions.

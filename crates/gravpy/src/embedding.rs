@@ -5,7 +5,7 @@
 use crate::convert::{field_points_from_py, resolution_from_py, setup_from_py};
 use crate::errors::{conversion_error, interruptible, KernelError};
 use gravkernel::limits::Budget;
-use gravkernel::setup::{BarSpec, BodySpec};
+use gravkernel::setup::{BarSpec, BodySpec, YukawaSpec};
 use gravkernel::with_threads;
 use gravkernel::{Bar, Body, Complex64, Engine, FieldLimits, FieldSource, InterpolationError};
 use numpy::{
@@ -109,8 +109,9 @@ pub fn series_interpolation_error(
 /// `angle` (rad, counter-clockwise about z) about its rotation axis placed at `centre` (m):
 /// shape (N, 3). `body` is a `[[bars]]` table, or a `[[bodies]]` table (it has `kind`); a bar
 /// is summed by `resolution.bar_model`, a body as the point masses of `resolution.body`.
+/// `yukawa`, a `[yukawa]` table, adds its term to Newton's law.
 #[pyfunction]
-#[pyo3(signature = (body, points, angle, centre, resolution, gravitational_constant, threads=None, force=false))]
+#[pyo3(signature = (body, points, angle, centre, resolution, gravitational_constant, threads=None, force=false, yukawa=None))]
 #[allow(clippy::too_many_arguments)] // the Python signature, keyword arguments included
 pub fn body_field<'py>(
     py: Python<'py>,
@@ -122,16 +123,25 @@ pub fn body_field<'py>(
     gravitational_constant: f64,
     threads: Option<usize>,
     force: bool,
+    yukawa: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let resolution = resolution_from_py(resolution)?;
+    let yukawa = yukawa
+        .map(|table| {
+            depythonize::<YukawaSpec>(table)
+                .map(|spec| spec.build())
+                .map_err(|e| conversion_error("yukawa", e))
+        })
+        .transpose()?;
     let pts = field_points_from_py(&points)?;
     let source = SourceBody::from_py(body)?;
     let values = interruptible(py, |cancel| {
         with_threads(threads, || {
-            gravkernel::body_field_limited(
+            gravkernel::body_field_yukawa(
                 source.as_source(),
                 &resolution,
                 gravitational_constant,
+                yukawa,
                 angle,
                 centre,
                 &pts,

@@ -3,10 +3,11 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{Bar, Body, PointCloud};
-use crate::kernel;
+use crate::kernel::{self, YukawaLaw};
 use crate::limits::Budget;
 use crate::numerics::{BarModel, Resolution};
 use crate::parallel::iter::*;
+use crate::setup::Yukawa;
 use nalgebra::Vector3;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -74,6 +75,24 @@ pub fn body_field_limited(
     points: &[[f64; 3]],
     limits: FieldLimits<'_>,
 ) -> Result<Vec<[f64; 3]>> {
+    body_field_yukawa(source, resolution, g, None, angle, centre, points, limits)
+}
+
+/// As [`body_field_limited`] with the pair force of `yukawa` added to Newton's
+/// (docs/design.md#yukawa-interaction; `None` is [`body_field_limited`] itself). A closed-form
+/// bar's Yukawa part is summed over its bar rule; a range shorter than that rule (or the
+/// body's) resolves is refused naming `yukawa.range`.
+#[allow(clippy::too_many_arguments)]
+pub fn body_field_yukawa(
+    source: FieldSource<'_>,
+    resolution: &Resolution,
+    g: f64,
+    yukawa: Option<Yukawa>,
+    angle: f64,
+    centre: [f64; 3],
+    points: &[[f64; 3]],
+    limits: FieldLimits<'_>,
+) -> Result<Vec<[f64; 3]>> {
     let stop = AtomicBool::new(false);
     let cancel = limits.cancel.unwrap_or(&stop);
     crate::error::check_positive("gravitational_constant", g, "m^3 kg^-1 s^-2")?;
@@ -103,7 +122,33 @@ pub fn body_field_limited(
         FieldSource::Bar(bar) => bar.validate_as("body")?,
         FieldSource::Body(body) => body.validate_as_cancellable("body", cancel)?,
     }
+    if let Some(y) = yukawa {
+        y.validate()?;
+        let (h, what) = match source {
+            FieldSource::Bar(b) => (
+                crate::setup::yukawa::bar_rule_spacing(
+                    [b.length, b.width, b.height],
+                    &resolution.bar,
+                ),
+                "the bar",
+            ),
+            FieldSource::Body(b) => (
+                crate::setup::yukawa::body_rule_spacing(&b.shape, &resolution.body),
+                "the body",
+            ),
+        };
+        crate::setup::yukawa::check_range_resolved(y, h, what)?;
+    }
+    // A closed-form bar's Yukawa part is summed over its point cloud.
+    let yukawa_part = match (closed_form, yukawa) {
+        (Some(_), Some(y)) => Some(YukawaLaw::yukawa_part(y.alpha, y.range)),
+        _ => None,
+    };
+    let whole = yukawa.map(|y| YukawaLaw::whole(y.alpha, y.range));
     let sources = match (source, closed_form) {
+        (_, Some(_)) if yukawa_part.is_some() => {
+            super::sweep::CLOSED_FORM_COST + resolution.bar.points()
+        }
         (_, Some(_)) => super::sweep::CLOSED_FORM_COST,
         (FieldSource::Bar(_), None) => resolution.bar.points(),
         (FieldSource::Body(body), None) => {
@@ -118,6 +163,9 @@ pub fn body_field_limited(
         &format!("{} point(s) x {per_point} source(s)", points.len()),
     )?;
     let cloud = match (source, closed_form) {
+        (FieldSource::Bar(bar), Some(_)) if yukawa_part.is_some() => {
+            bar.point_cloud(&resolution.bar)
+        }
         (_, Some(_)) => PointCloud::default(),
         (FieldSource::Bar(bar), None) => bar.point_cloud(&resolution.bar),
         (FieldSource::Body(body), None) => body.point_cloud(&resolution.body),
@@ -137,10 +185,19 @@ pub fn body_field_limited(
     let field_at = |p: &[f64; 3]| -> [f64; 3] {
         if let Some(bar) = closed_form {
             let offset = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
-            let f = bar.closed_form_field_over_g_turned(resolution.bar_model, (s, c), offset);
+            let mut f = bar.closed_form_field_over_g_turned(resolution.bar_model, (s, c), offset);
+            if let Some(part) = yukawa_part {
+                let y = kernel::field_over_g_yukawa(*p, &placed, part);
+                for q in 0..3 {
+                    f[q] += y[q];
+                }
+            }
             f.map(|x| g * x)
         } else {
-            let (f, nearest) = kernel::field_and_nearest_over_g(*p, &placed);
+            let (f, nearest) = match whole {
+                None => kernel::field_and_nearest_over_g(*p, &placed),
+                Some(law) => kernel::field_and_nearest_over_g_yukawa(*p, &placed, law),
+            };
             let size = p.iter().fold(centre_size + extent, |a, v| a.max(v.abs()));
             if nearest.sqrt() <= ON_A_MASS * size {
                 return [f64::NAN; 3]; // on a mass: refused below, naming the point

@@ -66,15 +66,26 @@ impl Engine {
                 let mut total = [0.0; 3];
                 for k in 0..placed.len() {
                     let f = if model == BarModel::Points || k >= self.setup.bars.len() {
-                        kernel::field_over_g(*p, &placed[k])
+                        match self.yukawa {
+                            None => kernel::field_over_g(*p, &placed[k]),
+                            Some((whole, _)) => kernel::field_over_g_yukawa(*p, &placed[k], whole),
+                        }
                     } else {
                         let c = self.setup.centre(k, d0);
                         let offset = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
-                        self.setup.bars[k].closed_form_field_over_g_turned(
+                        let mut f = self.setup.bars[k].closed_form_field_over_g_turned(
                             model,
                             angles[k].sin_cos(),
                             offset,
-                        )
+                        );
+                        // The closed form is Newton's: the Yukawa part from the bar's points.
+                        if let Some((_, part)) = self.yukawa {
+                            let y = kernel::field_over_g_yukawa(*p, &placed[k], part);
+                            for q in 0..3 {
+                                f[q] += y[q];
+                            }
+                        }
+                        f
                     };
                     for q in 0..3 {
                         total[q] += g * f[q];

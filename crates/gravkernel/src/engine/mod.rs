@@ -17,8 +17,9 @@ pub mod response;
 pub mod rotor_forces;
 pub mod roundoff;
 pub mod sweep;
+mod yukawa_part;
 
-pub use body_field::{body_field, body_field_limited, FieldLimits, FieldSource};
+pub use body_field::{body_field, body_field_limited, body_field_yukawa, FieldLimits, FieldSource};
 pub use bounded_series::{BoundedSeries, DEFAULT_SERIES_TOLERANCE};
 pub use configuration::{
     all_configurations, all_names, check_rotor_count, configurations, Configuration, Direction,

@@ -51,14 +51,16 @@ impl Engine {
                         .place_into(own, Vector3::from(centre), &mut placed);
                     // Summed piece by piece, as the angular samples are, so that the FFT of
                     // these forces over a turn reproduces `bar_coefficients` to rounding.
+                    let law = self.yukawa.map(|(whole, _)| whole);
                     let total: f64 = self
                         .packed
                         .iter()
-                        .map(|piece| kernel::modal_sum(piece, &placed))
+                        .map(|piece| kernel::modal_sum_under(piece, &placed, law))
                         .sum();
                     g * total
                 } else {
-                    g * self.closed_form_sum(k, centre, own.sin_cos(), &never)
+                    let newton = self.closed_form_sum(k, centre, own.sin_cos(), &never);
+                    g * (newton + self.yukawa_part_sum(k, own, centre, &mut placed, &never))
                 }
             })
             .collect();

@@ -75,7 +75,13 @@ impl Engine {
                     }
                     let depth = (cloud.len() as f64 / 3.0).sqrt() / 2.0;
                     let lanes = squares.sqrt() * (TERM_ROUNDINGS + depth);
-                    g * f64::EPSILON * (lanes + blocks.sqrt() / 2.0 * peak)
+                    // Under a Yukawa law each term is the Newton term times a factor of size
+                    // at most |newton| + |alpha| ((1 + x) e^(-x) <= 1), computed to a few ulp
+                    // (one rounding more per term, inside TERM_ROUNDINGS' margin):
+                    // the Newton bound scaled by it bounds the sum
+                    // (docs/design.md#yukawa-interaction).
+                    let scale = self.yukawa.map_or(1.0, |(whole, _)| whole.max_abs_factor());
+                    scale * g * f64::EPSILON * (lanes + blocks.sqrt() / 2.0 * peak)
                 },
             )
             .collect();

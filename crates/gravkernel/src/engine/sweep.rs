@@ -11,7 +11,7 @@ use crate::detector::modes::Mode;
 use crate::detector::nodes::DetectorNodes;
 use crate::error::{Error, Result};
 use crate::geometry::PointCloud;
-use crate::kernel::{self, PackedNodes, LANES};
+use crate::kernel::{self, PackedNodes, YukawaLaw, LANES};
 use crate::limits::{Budget, MAX_DISTANCES};
 use crate::numerics::harmonics;
 use crate::numerics::resolution::{BarModel, Resolution};
@@ -40,6 +40,10 @@ pub struct Engine {
     pub(super) half_turn_symmetric: Vec<bool>,
     /// The time budget [`Engine::sweep`] and [`Engine::angular_samples`] check up front.
     pub(super) budget: Budget,
+    /// The setup's Yukawa term as the kernel sums it: the whole law (for point-cloud rotors)
+    /// and its Yukawa part alone (added to a closed-form bar's Newton field); `None` for pure
+    /// Newton (docs/design.md#yukawa-interaction).
+    pub(super) yukawa: Option<(YukawaLaw, YukawaLaw)>,
 }
 
 /// Point-pair interactions of one piece of a task, between two looks at the cancel flag:
@@ -123,6 +127,7 @@ impl Engine {
     ) -> Result<Self> {
         setup.validate()?;
         resolution.validate()?;
+        setup.check_yukawa_resolution(&resolution)?;
         // Every point mass a rotor creates, a cylinder's holes included, against the caps,
         // counted before any is built (issue 23, item 2).
         for k in setup.bars.len()..setup.rotor_count() {
@@ -140,6 +145,7 @@ impl Engine {
         let half_turn_symmetric: Vec<bool> = (0..setup.rotor_count())
             .map(|k| setup.is_half_turn_symmetric(k, &resolution.body))
             .collect();
+        let setup_yukawa = setup.yukawa;
         let mut engine = Self {
             setup,
             resolution,
@@ -149,6 +155,7 @@ impl Engine {
             clouds,
             half_turn_symmetric,
             budget,
+            yukawa: super::yukawa_part::laws(setup_yukawa),
         };
         if let Some(count) = distances {
             engine.check_cost_with_nodes(count, engine.resolution.detector_nodes())?;
@@ -231,6 +238,9 @@ impl Engine {
             .map(|(k, &m)| {
                 let points = if self.uses_points(k) {
                     self.clouds[k].len()
+                } else if self.yukawa.is_some() {
+                    // The Yukawa part of a closed-form bar is summed over its point cloud.
+                    CLOSED_FORM_COST + self.kernel_cloud(k).len()
                 } else {
                     CLOSED_FORM_COST
                 };
@@ -324,21 +334,23 @@ impl Engine {
                 if self.uses_points(k) {
                     self.kernel_cloud(k)
                         .place_into(angle, Vector3::from(centre), placed);
+                    let law = self.yukawa.map(|(whole, _)| whole);
                     let mut total = 0.0;
                     for piece in &self.packed {
                         if cancel.load(Ordering::Relaxed) {
                             return 0.0;
                         }
-                        total += kernel::modal_sum(piece, placed);
+                        total += kernel::modal_sum_under(piece, placed, law);
                     }
                     g * total
                 } else {
-                    g * self.closed_form_sum(
+                    let newton = self.closed_form_sum(
                         k,
                         centre,
                         super::closed_form::sample_sin_cos(j, n),
                         cancel,
-                    )
+                    );
+                    g * (newton + self.yukawa_part_sum(k, angle, centre, placed, cancel))
                 }
             })
             .collect();

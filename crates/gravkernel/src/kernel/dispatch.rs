@@ -1,8 +1,9 @@
 //! Which code path computes the modal sum: the fastest this CPU supports, or the one
 //! `GRAVKERNEL_KERNEL` names.
 
-use super::packed::{PackedNodes, Sources};
+use super::packed::{PackedNodes, Sources, LANES};
 use super::portable::portable_sum;
+use super::yukawa::{portable_sum_yukawa, YukawaLaw};
 use crate::geometry::PointCloud;
 use std::sync::OnceLock;
 
@@ -77,4 +78,62 @@ pub fn modal_sum_with(path: KernelPath, nodes: &PackedNodes, sources: &PointClou
         _ => None,
     };
     fast.unwrap_or_else(|| portable_sum(nodes, &src))
+}
+
+/// The Yukawa sum (docs/design.md#yukawa-interaction) on the fastest supported path: a
+/// separate loop from [`modal_sum`], chosen once per call, so the Newton loop is untouched.
+pub fn modal_sum_yukawa(nodes: &PackedNodes, sources: &PointCloud, law: YukawaLaw) -> f64 {
+    modal_sum_yukawa_with(KernelPath::active(), nodes, sources, law)
+}
+
+/// The Yukawa sum on a chosen path; an unsupported path falls back to `Portable`.
+pub fn modal_sum_yukawa_with(
+    path: KernelPath,
+    nodes: &PackedNodes,
+    sources: &PointCloud,
+    law: YukawaLaw,
+) -> f64 {
+    let src = Sources::new(sources);
+    let fast = match path {
+        #[cfg(target_arch = "x86_64")]
+        KernelPath::Avx512 => super::x86_yukawa::avx512_yukawa(nodes, &src, law),
+        #[cfg(target_arch = "x86_64")]
+        KernelPath::Avx2 => super::x86_yukawa::avx2_yukawa(nodes, &src, law),
+        _ => None,
+    };
+    fast.unwrap_or_else(|| portable_sum_yukawa(nodes, &src, law))
+}
+
+/// The modal sum under `law`: Newton's loop when it is `None`, the Yukawa loop otherwise.
+pub fn modal_sum_under(nodes: &PackedNodes, sources: &PointCloud, law: Option<YukawaLaw>) -> f64 {
+    match law {
+        None => modal_sum(nodes, sources),
+        Some(law) => modal_sum_yukawa(nodes, sources, law),
+    }
+}
+
+/// e^(-x) on each of `x` through `path`'s vector exponential (the portable one where the
+/// path is the portable one or unsupported), for tests of its accuracy.
+pub fn exp_neg_with(path: KernelPath, x: [f64; LANES]) -> [f64; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    match path {
+        KernelPath::Avx512 => {
+            if let Some(v) = super::x86_yukawa::exp_neg_lanes_avx512(x) {
+                return v;
+            }
+        }
+        KernelPath::Avx2 => {
+            let (lo, hi) = (
+                super::x86_yukawa::exp_neg_lanes_avx2([x[0], x[1], x[2], x[3]]),
+                super::x86_yukawa::exp_neg_lanes_avx2([x[4], x[5], x[6], x[7]]),
+            );
+            if let (Some(lo), Some(hi)) = (lo, hi) {
+                return [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]];
+            }
+        }
+        KernelPath::Portable => {}
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = path;
+    x.map(super::exp::exp_neg)
 }

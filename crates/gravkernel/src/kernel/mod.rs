@@ -15,21 +15,38 @@
 //!
 //! `GRAVKERNEL_KERNEL=portable|avx2|avx512` forces a path (for tests and comparisons).
 //!
+//! The Yukawa interaction (docs/design.md#yukawa-interaction) has its own loops on every path,
+//! the Newton factor 1/r^3 times newton + alpha (1 + r/lambda) e^(-r/lambda), chosen once per
+//! call ([`modal_sum_under`]) so that the Newton loops stay as they are.
+//!
 //! Files: `packed` (the padded node layout the loops read), `portable` (the plain-Rust loop,
-//! the reference double loop and the field of a cloud), `x86` (the SIMD loops: the only
-//! module of the crate allowed `unsafe` code) and `dispatch` (which path runs).
+//! the reference double loop and the field of a cloud), `x86` (the SIMD loops: with
+//! `x86_yukawa`, the only modules of the crate allowed `unsafe` code), `yukawa` (the Yukawa
+//! parameters and its portable loops), `exp` (the exponential the Yukawa loops evaluate) and
+//! `dispatch` (which path runs).
 //!
 //! Depends on the geometry (point clouds) and the detector (nodes) only.
 
 mod dispatch;
+mod exp;
 mod packed;
 mod portable;
 #[cfg(target_arch = "x86_64")]
 mod x86;
+#[cfg(target_arch = "x86_64")]
+mod x86_yukawa;
+mod yukawa;
 
-pub use dispatch::{modal_sum, modal_sum_with, KernelPath};
+pub use dispatch::{
+    exp_neg_with, modal_sum, modal_sum_under, modal_sum_with, modal_sum_yukawa,
+    modal_sum_yukawa_with, KernelPath,
+};
+pub use exp::{exp_neg, EXP_UNDERFLOW};
 pub use packed::{PackedNodes, LANES};
 pub use portable::{field_and_nearest_over_g, field_over_g, modal_sum_reference, term_magnitudes};
+pub use yukawa::{
+    field_and_nearest_over_g_yukawa, field_over_g_yukawa, modal_sum_yukawa_reference, YukawaLaw,
+};
 
 #[cfg(test)]
 mod tests;

@@ -2,7 +2,7 @@
 //! radians, the stiffness from Young's modulus, G's default, and a body's table to its shape.
 
 use super::experiment::{Setup, G_CODATA_2018};
-use super::spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec};
+use super::spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec, YukawaSpec};
 use crate::detector::FreeFreeBeam;
 use crate::error::{Error, Result};
 use crate::geometry::{Bar, Body, BodyShape, Hole, PointCloud};
@@ -190,6 +190,7 @@ impl SetupSpec {
                 .collect::<Result<_>>()?,
             gravitational_constant: self.gravitational_constant.unwrap_or(G_CODATA_2018),
             misalignment: self.misalignment_deg.to_radians(),
+            yukawa: self.yukawa.as_ref().map(YukawaSpec::build),
         };
         setup.validate_cancellable(cancel)?;
         Ok(setup)
@@ -227,6 +228,7 @@ impl SetupSpec {
                 })
                 .collect(),
             bodies: setup.bodies.iter().map(BodySpec::from_body).collect(),
+            yukawa: setup.yukawa.map(YukawaSpec::from_yukawa),
         }
     }
 }

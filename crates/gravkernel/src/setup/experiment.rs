@@ -1,6 +1,7 @@
 //! The experiment: the detector, the rotors (bars, then general bodies), G and the
 //! transmitter's misalignment, and where each rotor stands at a distance d0.
 
+use super::yukawa::Yukawa;
 use crate::detector::beam::FreeFreeBeam;
 use crate::geometry::{Bar, Body, PointCloud};
 use crate::numerics::{BarRule, BodyRule};
@@ -25,6 +26,9 @@ pub struct Setup {
     /// turning the transmitter (centres and angle reference) about (L_d/2, d0)
     /// (paper Sec. MU: "angular misalignment of 0.03 deg").
     pub misalignment: f64,
+    /// A Yukawa term added to Newton's law (docs/design.md#yukawa-interaction); `None` is
+    /// pure Newton.
+    pub yukawa: Option<Yukawa>,
 }
 
 impl Setup {
@@ -56,6 +60,7 @@ impl Setup {
             bodies: Vec::new(),
             gravitational_constant: G_CODATA_2018,
             misalignment: 0.0,
+            yukawa: None,
         }
     }
 

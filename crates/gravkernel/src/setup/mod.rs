@@ -11,11 +11,13 @@ pub mod spec;
 #[cfg(feature = "serde")]
 pub mod toml_file;
 pub mod validation;
+pub mod yukawa;
 
 pub use experiment::{Setup, G_CODATA_2018};
 #[cfg(feature = "schema")]
 pub use schema::setup_json_schema;
-pub use spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec};
+pub use spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec, YukawaSpec};
+pub use yukawa::Yukawa;
 
 #[cfg(test)]
 mod tests;

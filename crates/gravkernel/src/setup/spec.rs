@@ -296,4 +296,27 @@ pub struct SetupSpec {
     )]
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub bodies: Vec<BodySpec>,
+    /// a Yukawa term added to Newton's law: the `[yukawa]` table (default: none, pure Newton)
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
+    pub yukawa: Option<YukawaSpec>,
+}
+
+/// A Yukawa term added to Newton's potential, V = -G m1 m2 / r (1 + alpha e^(-r / range)):
+/// the pair force becomes G m1 m2 / r^2 (1 + alpha (1 + r / range) e^(-r / range)).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "schema", derive(JsonSchema))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "schema", schemars(extend("x-table" = "[yukawa]")))]
+pub struct YukawaSpec {
+    /// strength alpha relative to Newton's attraction (either sign)
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
+    pub alpha: f64,
+    /// range lambda of the Yukawa term
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
+    pub range: f64,
 }

@@ -90,6 +90,56 @@ mod setup_file {
         let back = SetupSpec::from_toml_str(&text).unwrap();
         assert_eq!(back.build().unwrap(), Setup::paper());
     }
+
+    #[test]
+    fn the_yukawa_table_parses_round_trips_and_is_checked() {
+        let text = format!("{ISSUE_EXAMPLE}\n[yukawa]\nalpha = -0.5\nrange = 0.02\n");
+        let setup = SetupSpec::from_toml_str(&text).unwrap().build().unwrap();
+        let yukawa = crate::setup::Yukawa {
+            alpha: -0.5,
+            range: 0.02,
+        };
+        assert_eq!(setup.yukawa, Some(yukawa));
+        let back = SetupSpec::from_setup(&setup).to_toml_string().unwrap();
+        assert!(back.contains("[yukawa]"), "{back}");
+        assert_eq!(
+            SetupSpec::from_toml_str(&back).unwrap().build().unwrap(),
+            setup
+        );
+        // Without the table: pure Newton, and no table written.
+        let newton = SetupSpec::from_toml_str(ISSUE_EXAMPLE)
+            .unwrap()
+            .build()
+            .unwrap();
+        assert_eq!(newton.yukawa, None);
+        assert!(!SetupSpec::from_setup(&newton)
+            .to_toml_string()
+            .unwrap()
+            .contains("yukawa"));
+        // Unknown keys, a missing key and bad values are named.
+        let typo = text.replace("range = 0.02", "lambda = 0.02");
+        let err = SetupSpec::from_toml_str(&typo).unwrap_err().to_string();
+        assert!(err.contains("lambda") && err.contains("yukawa"), "{err}");
+        for (bad, field) in [
+            ("range = 0.0", "yukawa.range"),
+            ("range = -1.0", "yukawa.range"),
+            ("range = inf", "yukawa.range"),
+        ] {
+            let text = text.replace("range = 0.02", bad);
+            let err = SetupSpec::from_toml_str(&text)
+                .unwrap()
+                .build()
+                .unwrap_err();
+            let err = err.to_string();
+            assert!(err.starts_with(field) && err.contains("> 0 m"), "{err}");
+        }
+        let text = text.replace("alpha = -0.5", "alpha = nan");
+        let err = SetupSpec::from_toml_str(&text)
+            .unwrap()
+            .build()
+            .unwrap_err();
+        assert!(err.to_string().starts_with("yukawa.alpha"), "{err}");
+    }
 }
 
 #[cfg(feature = "schema")]
@@ -136,8 +186,8 @@ mod schema {
                 keys += 1;
             }
         }
-        // 2 + 3 top-level keys, 8 detector, 9 bar, 4 hole and 14 body keys.
-        assert_eq!(keys, 40);
+        // 2 + 4 top-level keys, 8 detector, 9 bar, 4 hole, 14 body and 2 yukawa keys.
+        assert_eq!(keys, 43);
     }
 
     #[test]

@@ -23,6 +23,9 @@ impl Setup {
         // A non-finite misalignment would turn every centre into NaN and slip past the overlap
         // and clearance checks (NaN comparisons are false).
         check_finite("misalignment_deg", self.misalignment, "deg")?;
+        if let Some(yukawa) = self.yukawa {
+            yukawa.validate()?;
+        }
         if self.misalignment.abs() >= std::f64::consts::FRAC_PI_4 {
             return Err(Error::OutOfRange {
                 field: "misalignment_deg".into(),

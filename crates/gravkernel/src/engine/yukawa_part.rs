@@ -1,0 +1,48 @@
+//! The Yukawa part of a closed-form bar (prism or rod): the closed forms are Newton's only, so
+//! the term alpha (1 + r/lambda) e^(-r/lambda) / r^3 is summed over the bar's point cloud (its
+//! bar rule) and added to the closed-form Newton sum (docs/design.md#yukawa-interaction).
+
+use super::sweep::Engine;
+use crate::geometry::PointCloud;
+use crate::kernel::{self, YukawaLaw};
+use crate::setup::Yukawa;
+use nalgebra::Vector3;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The kernel laws of `yukawa`: the whole pair force (point-cloud rotors) and the Yukawa part
+/// alone (closed-form bars); `None` for pure Newton.
+pub(super) fn laws(yukawa: Option<Yukawa>) -> Option<(YukawaLaw, YukawaLaw)> {
+    yukawa.map(|y| {
+        (
+            YukawaLaw::whole(y.alpha, y.range),
+            YukawaLaw::yukawa_part(y.alpha, y.range),
+        )
+    })
+}
+
+impl Engine {
+    /// The Yukawa part of rotor `k`'s modal sum (divided by G) at `angle` about `centre`,
+    /// summed over its kernel cloud placed into `placed`; 0 for pure Newton.
+    pub(super) fn yukawa_part_sum(
+        &self,
+        k: usize,
+        angle: f64,
+        centre: [f64; 3],
+        placed: &mut PointCloud,
+        cancel: &AtomicBool,
+    ) -> f64 {
+        let Some((_, part)) = self.yukawa else {
+            return 0.0;
+        };
+        self.kernel_cloud(k)
+            .place_into(angle, Vector3::from(centre), placed);
+        let mut total = 0.0;
+        for piece in &self.packed {
+            if cancel.load(Ordering::Relaxed) {
+                return 0.0;
+            }
+            total += kernel::modal_sum_yukawa(piece, placed, part);
+        }
+        total
+    }
+}
