@@ -37,7 +37,7 @@ def test_field_table_names_exactly_the_dataclass_fields(table: schema.Table) -> 
     names = [f.name for f in table.fields if f.name != "kind"]
     fields = [f.name for f in dataclasses.fields(cls)]
     if table.cls is None:  # the top level: the tables are documented on their own
-        fields = [f for f in fields if f not in ("detector", "bars", "bodies")]
+        fields = [f for f in fields if f not in ("detector", "bars", "bodies", "yukawa")]
     assert sorted(names) == sorted(fields)
     for f, default in schema.table_fields(table):
         assert f.unit and f.description
@@ -61,6 +61,9 @@ def test_rust_schema_accepts_every_documented_key() -> None:
     assert set(cyl["holes"][0]) == {f.name for f in schema.TABLES[4].fields}
     assert set(pts) == {f.name for f in schema.TABLES[5].fields}
     d["bodies"] = [cyl, pts]
+    yukawa = {"alpha": 0.5, "range": 0.1}
+    assert set(yukawa) == {f.name for f in schema.TABLES[6].fields}
+    d["yukawa"] = yukawa
     _gravpy.validate_setup(d)
     alt = dict(d["detector"])
     alt.pop("bending_stiffness")
@@ -74,7 +77,8 @@ def _general_setup() -> gravpy.Setup:
     cylinder = gravpy.Cylinder(radius=0.05, height=0.02, density=19250.0, x=1.4, inner_radius=0.01,
                                holes=(gravpy.Hole(0.01, 0.03, 30.0),))
     points = gravpy.PointBody([0.01], [0.0], [0.0], [0.1], x=2.0, y=0.4)
-    return paper.replace(bars=paper.bars[:1], bodies=(cylinder, points))
+    return paper.replace(bars=paper.bars[:1], bodies=(cylinder, points),
+                         yukawa=gravpy.Yukawa(alpha=0.5, range=0.1))
 
 
 def _slot(d: dict[str, Any], header: str) -> tuple[dict[str, Any], str]:
@@ -86,6 +90,7 @@ def _slot(d: dict[str, Any], header: str) -> tuple[dict[str, Any], str]:
         '[[bodies]] kind = "cylinder"': (d["bodies"][0], "bodies[0]."),
         "[[bodies.holes]]": (d["bodies"][0]["holes"][0], "bodies[0].holes[0]."),
         '[[bodies]] kind = "points"': (d["bodies"][1], "bodies[1]."),
+        "[yukawa]": (d["yukawa"], "yukawa."),
     }[header]
 
 

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     from ._engine.fields import field
     from ._engine.resolution import AxisRule, BodyRule, Resolution
     from ._engine.rotor_forces import RotorSeries, modal_forces, rotor_series
-    from ._engine.setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, paper_setup
+    from ._engine.setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, Yukawa, paper_setup
     from ._engine.sweep import NumericalAccuracyWarning, SweepResult, sweep
     from .analysis.budget import Budget, BudgetRow, Systematics, measurement_budget, paper_budget
     from .analysis.dynamics.energy import EnergyFlow, energy_flow
@@ -89,6 +89,7 @@ _LAZY: dict[str, str] = {
     "Hole": "._engine.setups",
     "PointBody": "._engine.setups",
     "Setup": "._engine.setups",
+    "Yukawa": "._engine.setups",
     "paper_setup": "._engine.setups",
     "NumericalAccuracyWarning": "._engine.sweep",
     "SweepResult": "._engine.sweep",
@@ -168,6 +169,7 @@ __all__ = [
     "BodyRule",
     "Detector",
     "Setup",
+    "Yukawa",
     "paper_setup",
     "load_setup",
     "AxisRule",

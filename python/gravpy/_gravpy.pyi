@@ -147,6 +147,7 @@ def body_field(
     gravitational_constant: float,
     threads: Optional[int] = None,
     force: bool = False,
+    yukawa: Optional[dict[str, float]] = None,
 ) -> npt.NDArray[np.float64]: ...
 def phase_transfer(
     omega: npt.NDArray[np.float64], angular_frequency: float, quality_factor: float

@@ -159,9 +159,9 @@ fn a_long_range_is_alpha_times_newton_and_the_force_is_linear_in_alpha() {
 
 #[test]
 fn a_short_range_leaves_newton() {
-    // The bars come no nearer than ~ 0.3 - 0.25 - 0.01 m to the detector's nodes at
-    // d0 = 0.3 m; lambda = 2 mm (above half the paper rule's 5 mm point spacing) leaves
-    // e^(-20) ~ 2e-9 of the Yukawa part at the nearest pair, and the sum far less.
+    // At d0 = 0.35 m a bar's tip passes ~0.1 m from the detector's nodes; lambda = 0.6 h (h
+    // the paper rule's coarsest point spacing, a few mm, the shortest range allowed being
+    // h / 2) leaves e^(-0.1 m / lambda) < 1e-9 of alpha at the nearest pair.
     let res = Resolution::paper();
     let (h, _) = Setup::paper().coarsest_spacing(&res);
     let range = 0.6 * h;

@@ -14,7 +14,7 @@ from .. import _gravpy
 from .arguments import checked, real_array
 from .limits import MAX_FIELD_POINTS, check_count, check_threads
 from .resolution import Resolution
-from .setups import Bar, Cylinder, PointBody
+from .setups import Bar, Cylinder, PointBody, Yukawa
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 
 __all__ = ["body_field"]
@@ -32,6 +32,7 @@ def body_field(
     gravitational_constant: float = _gravpy.G_CODATA_2018,
     threads: Optional[int] = None,
     force: bool = False,
+    yukawa: Optional[Yukawa] = None,
 ) -> npt.NDArray[np.float64]:
     """Gravitational acceleration of a bare body at arbitrary points.
 
@@ -64,6 +65,9 @@ def body_field(
         Worker threads (default: one per core); the result does not depend on it.
     force : bool
         Compute even when the cost estimate is over the budget.
+    yukawa : Yukawa, optional
+        A Yukawa term added to Newton's law (docs/design.md#yukawa-interaction); a bar's
+        closed form gives Newton's part and its point rule the Yukawa part.
 
     Returns
     -------
@@ -111,6 +115,9 @@ def body_field(
     for i, value in enumerate(axis):
         if not math.isfinite(value):
             raise OutOfRangeError(f"centre[{i}] = {value} is not allowed: it must be finite (m)")
+    if yukawa is not None and not isinstance(yukawa, Yukawa):
+        raise ArgumentTypeError(f"yukawa must be a gravpy.Yukawa or None, got {type(yukawa).__name__}")
     field = _gravpy.body_field(table, points, float(np.radians(angle_deg)), axis, res.to_dict(),
-                               float(gravitational_constant), threads=threads, force=bool(force))
+                               float(gravitational_constant), threads=threads, force=bool(force),
+                               yukawa=None if yukawa is None else yukawa.to_dict())
     return np.ascontiguousarray(field.T).reshape((3, *shape))

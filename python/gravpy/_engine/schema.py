@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
-from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup
+from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, Yukawa
 
 __all__ = ["Field", "Table", "TABLES", "SCHEMA", "table", "table_fields"]
 
@@ -108,8 +108,18 @@ def _definition(ref: str) -> dict[str, Any]:
     return definition
 
 
+def _ref(prop: dict[str, Any]) -> Optional[str]:
+    """The definition a table's key refers to: directly, as its items, or as the table of an
+    optional one (``anyOf`` the table and null); ``None`` for a plain key."""
+    for candidate in (prop, prop.get("items", {}), *prop.get("anyOf", ())):
+        if "$ref" in candidate:
+            ref: str = candidate["$ref"]
+            return ref
+    return None
+
+
 def _is_table(prop: dict[str, Any]) -> bool:
-    return "$ref" in prop or "$ref" in prop.get("items", {})
+    return _ref(prop) is not None
 
 
 def _build(
@@ -143,6 +153,9 @@ def _tables() -> tuple[Table, ...]:
     bar = _definition(SCHEMA["properties"]["bars"]["items"]["$ref"])
     body = _definition(SCHEMA["properties"]["bodies"]["items"]["$ref"])
     hole = _definition(body["properties"]["holes"]["items"]["$ref"])
+    yukawa_ref = _ref(SCHEMA["properties"]["yukawa"])
+    assert yukawa_ref is not None
+    yukawa = _definition(yukawa_ref)
     return (
         _build(SCHEMA, None),
         _build(detector, Detector),
@@ -150,6 +163,7 @@ def _tables() -> tuple[Table, ...]:
         _build(body, Cylinder, "cylinder"),
         _build(hole, Hole),
         _build(body, PointBody, "points"),
+        _build(yukawa, Yukawa),
     )
 
 

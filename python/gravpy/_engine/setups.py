@@ -17,7 +17,7 @@ from .. import _gravpy
 from .arguments import check_fields, checked
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 
-__all__ = ["Detector", "Bar", "Hole", "Cylinder", "PointBody", "Setup", "paper_setup"]
+__all__ = ["Detector", "Bar", "Hole", "Cylinder", "PointBody", "Yukawa", "Setup", "paper_setup"]
 
 
 @dataclass(frozen=True)
@@ -202,6 +202,37 @@ class PointBody:
 Body = Union[Cylinder, PointBody]
 
 
+@dataclass(frozen=True)
+class Yukawa:
+    """A Yukawa term added to Newton's potential, V = -G m1 m2 / r (1 + alpha e^(-r/range)).
+
+    The pair force becomes G m1 m2 / r^2 (1 + alpha (1 + r/range) e^(-r/range))
+    (docs/design.md#yukawa-interaction). A range shorter than the quadrature resolves (half the
+    coarsest point spacing of the detector's or a rotor's rule) is refused when a sweep or a
+    field is computed.
+
+    Parameters
+    ----------
+    alpha : float
+        Strength relative to Newton's attraction, dimensionless, either sign; finite.
+    range : float
+        Range lambda, m; finite and > 0.
+    """
+
+    alpha: float
+    range: float
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        _check_numbers("yukawa", self)
+        if not self.range > 0.0:
+            raise OutOfRangeError(f"yukawa.range = {self.range!r} is not allowed: it must be finite and > 0 m")
+
+    def to_dict(self) -> dict[str, float]:
+        """The ``[yukawa]`` table of the setup file."""
+        return {"alpha": self.alpha, "range": self.range}
+
+
 def _body_from_dict(data: dict[str, Any]) -> Body:
     d = dict(data)
     kind = d.pop("kind")
@@ -218,6 +249,7 @@ class Setup:
     The distance d0 between the detector axis and the rotation centres is not part of a
     setup: sweeps vary it. ``misalignment_deg`` is the angle about z from the detector axis
     to the line through the rotation centres (the transmitter turns about (L/2, d0)).
+    ``yukawa`` adds a :class:`Yukawa` term to Newton's law (``None``: pure Newton).
     Construction validates every field (``ValueError`` names it).
     """
 
@@ -226,6 +258,7 @@ class Setup:
     gravitational_constant: float = _gravpy.G_CODATA_2018
     misalignment_deg: float = 0.0
     bodies: tuple[Body, ...] = ()
+    yukawa: Optional[Yukawa] = None
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -237,6 +270,8 @@ class Setup:
                 raise ArgumentTypeError(f"{name} must be a tuple of bodies, got {type(value).__name__}")
             object.__setattr__(self, name, tuple(value))
         _check_numbers("detector", self.detector)
+        if self.yukawa is not None and not isinstance(self.yukawa, Yukawa):
+            raise ArgumentTypeError(f"yukawa must be a gravpy.Yukawa or None, got {type(self.yukawa).__name__}")
         for name in ("gravitational_constant", "misalignment_deg"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -270,6 +305,8 @@ class Setup:
         }
         if self.bodies:
             out["bodies"] = [b.to_dict() for b in self.bodies]
+        if self.yukawa is not None:
+            out["yukawa"] = self.yukawa.to_dict()
         return out
 
     @classmethod
@@ -283,6 +320,7 @@ class Setup:
             bodies=tuple(_body_from_dict(b) for b in data.get("bodies", [])),
             gravitational_constant=data.get("gravitational_constant", _gravpy.G_CODATA_2018),
             misalignment_deg=data.get("misalignment_deg", 0.0),
+            yukawa=Yukawa(**data["yukawa"]) if data.get("yukawa") is not None else None,
         )
 
     @classmethod

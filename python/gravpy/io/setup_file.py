@@ -181,6 +181,18 @@ def setup_template(setup: Optional[Setup] = None, *, title: Optional[str] = None
             "# radius = 0.02",
             "# distance = 0.06",
         ]
+    yukawa_table = table("[yukawa]")
+    if s.yukawa is not None:
+        out += ["", *_wrap(yukawa_table.summary), "[yukawa]"]
+        out += _lines(yukawa_table, s.yukawa.to_dict())
+    else:
+        out += [
+            "",
+            "# A Yukawa term added to Newton's law (default: none, pure Newton), e.g.",
+            "# [yukawa]",
+            "# alpha = 1.0e-3",
+            "# range = 0.05",
+        ]
     text = "\n".join(out) + "\n"
     # The template must describe exactly the setup it was written from.
     _gravpy.validate_setup(_gravpy.parse_setup(text))
