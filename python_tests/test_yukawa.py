@@ -58,3 +58,14 @@ def test_body_field_of_a_point_mass_has_the_yukawa_factor() -> None:
     g = gravpy.body_field(body, (r, 0.0, 0.0), yukawa=Yukawa(alpha, lam))
     exact = -gravpy.G_CODATA_2018 * mass / r**2 * (1 + alpha * (1 + r / lam) * np.exp(-r / lam))
     np.testing.assert_allclose(g[0], exact, rtol=1e-14)
+
+
+def test_a_range_just_above_the_shortest_runs_with_its_error_bar() -> None:
+    # The error bar's coarser embedded rules may not resolve the range the user's rule does:
+    # they are not refused, their larger indicator is the point.
+    with pytest.raises(ValueError) as info:
+        gravpy.sweep(paper_setup().replace(yukawa=Yukawa(1.0, 1e-6)), 0.3)
+    shortest = float(str(info.value).split("at least ")[1].split(" m")[0])
+    setup = paper_setup().replace(yukawa=Yukawa(1.0, 1.2 * shortest))
+    result = gravpy.sweep(setup, 0.3, harmonics=[2])
+    assert result.gamma_error is not None and np.all(np.isfinite(result.gamma_error))

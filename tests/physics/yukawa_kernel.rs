@@ -37,16 +37,28 @@ fn exp_is_within_3_ulp_of_the_standard_library_and_underflows_to_zero() {
         let x = 10f64.powf(-18.0 + 0.06 * k as f64);
         assert!(ulps(exp_neg(x), (-x).exp()) <= 2.0, "x = {x:e}");
     }
-    // Beyond the bound, infinity and NaN: exactly 0 on every path, never NaN.
+    // Past the bound: e^(-x) below e^(-708) = 3.3e-308, or 0 (exactly 0 on the portable
+    // path), never negative nor NaN.
+    let subnormal: [f64; LANES] = [708.0001, 709.0, 710.0, 720.0, 730.0, 740.0, 745.2, 745.99];
+    for path in PATHS {
+        for v in exp_neg_with(path, subnormal) {
+            assert!(
+                (0.0..=(-EXP_UNDERFLOW).exp()).contains(&v),
+                "{path:?}: {v:e}"
+            );
+        }
+    }
+    assert_eq!(exp_neg(708.0001), 0.0);
+    // From EXP_ZERO on, infinity and NaN: exactly 0 on every path.
     let far = [
-        EXP_UNDERFLOW * (1.0 + 1e-15),
-        709.0,
-        745.2,
+        EXP_ZERO,
+        800.0,
         1e4,
         1e300,
         f64::MAX,
         f64::INFINITY,
         f64::NAN,
+        -f64::NAN,
     ];
     for path in PATHS {
         assert_eq!(exp_neg_with(path, far), [0.0; LANES], "{path:?}");

@@ -126,7 +126,7 @@ pub mod low_level {
     pub use crate::kernel::{
         exp_neg, exp_neg_with, field_over_g, field_over_g_yukawa, modal_sum, modal_sum_reference,
         modal_sum_under, modal_sum_with, modal_sum_yukawa, modal_sum_yukawa_reference,
-        modal_sum_yukawa_with, KernelPath, PackedNodes, YukawaLaw, EXP_UNDERFLOW, LANES,
+        modal_sum_yukawa_with, KernelPath, PackedNodes, YukawaLaw, EXP_UNDERFLOW, EXP_ZERO, LANES,
     };
     #[cfg(feature = "parallel")]
     pub use crate::parallel::{

@@ -19,7 +19,6 @@ use super::sweep::{Engine, Sweep};
 use crate::detector::modes::Mode;
 use crate::error::Result;
 use crate::geometry::BodyShape;
-use crate::limits::Budget;
 use crate::numerics::quadrature::AxisRule;
 use crate::numerics::resolution::{DetectorModel, Resolution};
 use crate::setup::Setup;
@@ -301,13 +300,8 @@ impl Engine {
         mode: &Mode,
         cancel: &AtomicBool,
     ) -> Result<Vec<num_complex::Complex64>> {
-        let engine = Engine::for_distances(
-            self.setup.clone(),
-            *res,
-            mode,
-            Budget::forced(true),
-            grid.distances.len(),
-        )?;
+        let engine =
+            Engine::for_embedded_rule(self.setup.clone(), *res, mode, grid.distances.len())?;
         let sweep =
             engine.sweep_cancellable(&grid.distances, cancel, |_, _| ControlFlow::Continue(()))?;
         Ok(grid

@@ -102,7 +102,7 @@ impl Engine {
 
     /// As [`Engine::new`], projecting on `mode` instead of the first bending mode.
     pub fn with_mode(setup: Setup, resolution: Resolution, mode: &Mode) -> Result<Self> {
-        Self::build(setup, resolution, mode, Budget::default(), None)
+        Self::build(setup, resolution, mode, Budget::default(), None, true)
     }
 
     /// As [`Engine::with_mode`] with time budget `budget`, refusing work on `distances`
@@ -115,19 +115,23 @@ impl Engine {
         budget: Budget,
         distances: usize,
     ) -> Result<Self> {
-        Self::build(setup, resolution, mode, budget, Some(distances))
+        Self::build(setup, resolution, mode, budget, Some(distances), true)
     }
 
-    fn build(
+    /// With `check_range`, a Yukawa range too short for `resolution` is refused.
+    pub(super) fn build(
         setup: Setup,
         resolution: Resolution,
         mode: &Mode,
         budget: Budget,
         distances: Option<usize>,
+        check_range: bool,
     ) -> Result<Self> {
         setup.validate()?;
         resolution.validate()?;
-        setup.check_yukawa_resolution(&resolution)?;
+        if check_range {
+            setup.check_yukawa_resolution(&resolution)?;
+        }
         // Every point mass a rotor creates, a cylinder's holes included, against the caps,
         // counted before any is built (issue 23, item 2).
         for k in setup.bars.len()..setup.rotor_count() {

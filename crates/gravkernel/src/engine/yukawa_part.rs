@@ -3,9 +3,13 @@
 //! bar rule) and added to the closed-form Newton sum (docs/design.md#yukawa-interaction).
 
 use super::sweep::Engine;
+use crate::detector::modes::Mode;
+use crate::error::Result;
 use crate::geometry::PointCloud;
 use crate::kernel::{self, YukawaLaw};
-use crate::setup::Yukawa;
+use crate::limits::Budget;
+use crate::numerics::resolution::Resolution;
+use crate::setup::{Setup, Yukawa};
 use nalgebra::Vector3;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -21,6 +25,25 @@ pub(super) fn laws(yukawa: Option<Yukawa>) -> Option<(YukawaLaw, YukawaLaw)> {
 }
 
 impl Engine {
+    /// The engine of an embedded (coarser) rule of the error bar: the user's resolution passed
+    /// the shortest-range check, and a coarser rule's poorer Yukawa part is what the
+    /// indicator is to measure, so it is not refused (docs/design.md#yukawa-interaction).
+    pub(super) fn for_embedded_rule(
+        setup: Setup,
+        resolution: Resolution,
+        mode: &Mode,
+        distances: usize,
+    ) -> Result<Self> {
+        Self::build(
+            setup,
+            resolution,
+            mode,
+            Budget::forced(true),
+            Some(distances),
+            false,
+        )
+    }
+
     /// The Yukawa part of rotor `k`'s modal sum (divided by G) at `angle` about `centre`,
     /// summed over its kernel cloud placed into `placed`; 0 for pure Newton.
     pub(super) fn yukawa_part_sum(

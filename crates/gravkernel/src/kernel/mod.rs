@@ -41,7 +41,7 @@ pub use dispatch::{
     exp_neg_with, modal_sum, modal_sum_under, modal_sum_with, modal_sum_yukawa,
     modal_sum_yukawa_with, KernelPath,
 };
-pub use exp::{exp_neg, EXP_UNDERFLOW};
+pub use exp::{exp_neg, EXP_UNDERFLOW, EXP_ZERO};
 pub use packed::{PackedNodes, LANES};
 pub use portable::{field_and_nearest_over_g, field_over_g, modal_sum_reference, term_magnitudes};
 pub use yukawa::{

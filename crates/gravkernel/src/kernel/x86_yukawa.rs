@@ -6,14 +6,10 @@
 //! functions and the unaligned vector loads and stores they make.
 #![allow(unsafe_code)]
 
-use super::exp::{EXP_TAYLOR, EXP_UNDERFLOW, LN2_HI, LN2_LO};
+use super::exp::{EXP_NEG_TAYLOR, EXP_UNDERFLOW, EXP_ZERO, LN2_HI, LN2_LO, SHIFTER};
 use super::packed::{reduce_lanes, PackedNodes, Sources, LANES};
 use super::yukawa::YukawaLaw;
 use std::arch::x86_64::*;
-
-/// 1.5 2^52: adding it rounds a double below 2^51 in size to an integer held in the low bits
-/// of the sum's mantissa.
-const SHIFTER: f64 = 6_755_399_441_055_744.0;
 
 /// The AVX-512F Yukawa sum, or `None` when this CPU lacks AVX-512F.
 pub(super) fn avx512_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> Option<f64> {
@@ -36,21 +32,20 @@ pub(super) fn avx2_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw
 }
 
 /// e^(-x) on 4 lanes, x >= 0; 0 where x > [`EXP_UNDERFLOW`] or x is NaN.
+#[inline]
 #[target_feature(enable = "avx2,fma")]
 fn exp_neg_avx2(x: __m256d) -> __m256d {
     let far = _mm256_cmp_pd::<_CMP_NLE_UQ>(x, _mm256_set1_pd(EXP_UNDERFLOW));
-    let y = _mm256_sub_pd(
-        _mm256_setzero_pd(),
-        _mm256_min_pd(x, _mm256_set1_pd(EXP_UNDERFLOW)),
-    );
+    // min returns its second operand for a NaN x: the far branch, masked below.
+    let clamped = _mm256_min_pd(x, _mm256_set1_pd(EXP_UNDERFLOW));
     let shifter = _mm256_set1_pd(SHIFTER);
-    let t = _mm256_fmadd_pd(y, _mm256_set1_pd(std::f64::consts::LOG2_E), shifter);
+    let t = _mm256_fnmadd_pd(clamped, _mm256_set1_pd(std::f64::consts::LOG2_E), shifter);
     let n = _mm256_sub_pd(t, shifter);
-    let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(LN2_HI), y);
-    let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(LN2_LO), r);
-    let mut p = _mm256_set1_pd(EXP_TAYLOR[0]);
-    for c in &EXP_TAYLOR[1..] {
-        p = _mm256_fmadd_pd(p, r, _mm256_set1_pd(*c));
+    let u = _mm256_fmadd_pd(n, _mm256_set1_pd(LN2_HI), clamped);
+    let u = _mm256_fmadd_pd(n, _mm256_set1_pd(LN2_LO), u);
+    let mut p = _mm256_set1_pd(EXP_NEG_TAYLOR[0]);
+    for c in &EXP_NEG_TAYLOR[1..] {
+        p = _mm256_fmadd_pd(p, u, _mm256_set1_pd(*c));
     }
     // The low bits of t hold n (two's complement); n + 1023 in [2, 1023] shifted into the
     // exponent field is 2^n.
@@ -59,27 +54,61 @@ fn exp_neg_avx2(x: __m256d) -> __m256d {
     _mm256_andnot_pd(far, _mm256_mul_pd(p, scale))
 }
 
-/// e^(-x) on 8 lanes, as [`exp_neg_avx2`].
+/// e^(-x) on 8 lanes, x >= 0, with fewer vector operations than [`exp_neg_avx2`] (the loop
+/// is bound by them): n = round(-16 x / ln 2) = 16 k + j, u = x + n ln 2 / 16 (|u| <= ln 2 /
+/// 32), e^(-x) = 2^k 2^(j/16) e^(-u) with 2^(j/16) from a 16-entry table in two registers
+/// (`vpermt2pd`, indexed by the low bits of the shifted sum), e^(-u) by its Taylor series to
+/// degree 7 (the first omitted term, u^8 / 8! < 1.3e-18, is far below half an ulp) and 2^k by
+/// `vscalefpd`, which underflows gracefully; the clamp to [`EXP_ZERO`] guards the far lanes
+/// (and a NaN, which min replaces by its second operand).
+#[inline]
 #[target_feature(enable = "avx512f")]
 fn exp_neg_avx512(x: __m512d) -> __m512d {
-    let far = _mm512_cmp_pd_mask::<_CMP_NLE_UQ>(x, _mm512_set1_pd(EXP_UNDERFLOW));
-    let y = _mm512_sub_pd(
-        _mm512_setzero_pd(),
-        _mm512_min_pd(x, _mm512_set1_pd(EXP_UNDERFLOW)),
-    );
+    let clamped = _mm512_min_pd(x, _mm512_set1_pd(EXP_ZERO));
     let shifter = _mm512_set1_pd(SHIFTER);
-    let t = _mm512_fmadd_pd(y, _mm512_set1_pd(std::f64::consts::LOG2_E), shifter);
+    let sixteen_log2_e = _mm512_set1_pd(16.0 * std::f64::consts::LOG2_E);
+    let t = _mm512_fnmadd_pd(clamped, sixteen_log2_e, shifter);
     let n = _mm512_sub_pd(t, shifter);
-    let r = _mm512_fnmadd_pd(n, _mm512_set1_pd(LN2_HI), y);
-    let r = _mm512_fnmadd_pd(n, _mm512_set1_pd(LN2_LO), r);
-    let mut p = _mm512_set1_pd(EXP_TAYLOR[0]);
-    for c in &EXP_TAYLOR[1..] {
-        p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(*c));
+    // ln2_hi / 16 keeps ln2_hi's trailing zeros: n ln2_hi / 16 is exact for |n| < 2^15.
+    let u = _mm512_fmadd_pd(n, _mm512_set1_pd(LN2_HI / 16.0), clamped);
+    let u = _mm512_fmadd_pd(n, _mm512_set1_pd(LN2_LO / 16.0), u);
+    let degree = EXP_NEG_TAYLOR.len() - 8;
+    let mut p = _mm512_set1_pd(EXP_NEG_TAYLOR[degree]);
+    for c in &EXP_NEG_TAYLOR[degree + 1..] {
+        p = _mm512_fmadd_pd(p, u, _mm512_set1_pd(*c));
     }
-    let bits = _mm512_add_epi64(_mm512_castpd_si512(t), _mm512_set1_epi64(1023));
-    let scale = _mm512_castsi512_pd(_mm512_slli_epi64::<52>(bits));
-    _mm512_mask_blend_pd(far, _mm512_mul_pd(p, scale), _mm512_setzero_pd())
+    // SAFETY: both arrays hold 8 f64.
+    let (low, high) = unsafe {
+        (
+            _mm512_loadu_pd(TWO_TO_J_SIXTEENTHS.as_ptr()),
+            _mm512_loadu_pd(TWO_TO_J_SIXTEENTHS.as_ptr().add(8)),
+        )
+    };
+    let fraction = _mm512_permutex2var_pd(low, _mm512_castpd_si512(t), high);
+    // floor(n / 16) = k for n = 16 k + j, 0 <= j < 16.
+    let k = _mm512_mul_pd(n, _mm512_set1_pd(1.0 / 16.0));
+    _mm512_scalef_pd(_mm512_mul_pd(p, fraction), k)
 }
+
+/// 2^(j/16), j = 0..16, correctly rounded (the exponential's table on the AVX-512 path).
+static TWO_TO_J_SIXTEENTHS: [f64; 16] = [
+    1.0,
+    1.044_273_782_427_413_8,
+    1.090_507_732_665_257_7,
+    1.138_788_634_756_691_6,
+    1.189_207_115_002_721,
+    1.241_857_812_073_484,
+    1.296_839_554_651_009_6,
+    1.354_255_546_936_892_7,
+    std::f64::consts::SQRT_2,
+    1.476_826_145_939_499_3,
+    1.542_210_825_407_940_7,
+    1.610_490_331_949_254_3,
+    1.681_792_830_507_429,
+    1.756_252_160_373_299_5,
+    1.834_008_086_409_342_4,
+    1.915_206_561_397_147_4,
+];
 
 /// e^(-x) on 4 lanes through the AVX2 path, for the tests of the vector exponential.
 pub(super) fn exp_neg_lanes_avx2(x: [f64; 4]) -> Option<[f64; 4]> {
@@ -119,8 +148,6 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
     let c1 = _mm512_set1_pd(1.5);
     let c2 = _mm512_set1_pd(15.0 / 8.0);
     let c3 = _mm512_set1_pd(35.0 / 16.0);
-    let newton = _mm512_set1_pd(law.newton);
-    let alpha = _mm512_set1_pd(law.alpha);
     let inverse_range = _mm512_set1_pd(law.inverse_range);
     for c in 0..nodes.chunks() {
         let o = c * LANES;
@@ -148,9 +175,12 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
             let y0_cubed = _mm512_mul_pd(y0, y0_sq);
             let inv_r3 = _mm512_fmadd_pd(_mm512_mul_pd(y0_cubed, err), series, y0_cubed);
             let x = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, r2), inv_r3), inverse_range);
-            let yukawa = _mm512_mul_pd(_mm512_add_pd(one, x), exp_neg_avx512(x));
-            let factor = _mm512_fmadd_pd(alpha, yukawa, newton);
-            let s = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(src.m[e]), inv_r3), factor);
+            let decay = exp_neg_avx512(x);
+            let yukawa = _mm512_fmadd_pd(x, decay, decay);
+            // m (newton + alpha yukawa) with the per-source products made once, in scalars.
+            let (m_newton, m_alpha) = (src.m[e] * law.newton, src.m[e] * law.alpha);
+            let factor = _mm512_fmadd_pd(_mm512_set1_pd(m_alpha), yukawa, _mm512_set1_pd(m_newton));
+            let s = _mm512_mul_pd(inv_r3, factor);
             let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
             acc = _mm512_fmadd_pd(s, dot, acc);
         }
@@ -195,7 +225,8 @@ unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: Yuk
                 let r = _mm256_sqrt_pd(r2);
                 let inv_r3 = _mm256_div_pd(one, _mm256_mul_pd(r2, r));
                 let x = _mm256_mul_pd(r, inverse_range);
-                let yukawa = _mm256_mul_pd(_mm256_add_pd(one, x), exp_neg_avx2(x));
+                let decay = exp_neg_avx2(x);
+                let yukawa = _mm256_fmadd_pd(x, decay, decay);
                 let factor = _mm256_fmadd_pd(alpha, yukawa, newton);
                 let dot = _mm256_fmadd_pd(pz, dz, _mm256_fmadd_pd(py, dy, _mm256_mul_pd(px, dx)));
                 (_mm256_mul_pd(_mm256_mul_pd(m, inv_r3), factor), dot)
