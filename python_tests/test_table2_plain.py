@@ -119,14 +119,15 @@ def test_values_without_a_bound_are_warned_about_as_by_the_sweep(
     assert lines == [f"gravpy: warning: {m}" for m in messages]
 
 
-def test_a_failing_fit_is_worded_by_the_general_path_after_one_warning() -> None:
-    """n = 1 of symmetric bars is zero: forced past the guard, the power-law fit fails with the
-    general path's error, after the guard's warning given once."""
+def test_a_failing_fit_is_worded_by_the_general_path_without_a_warning() -> None:
+    """n = 1 of symmetric bars is exactly zero, with a bar of exactly zero (issue 23: it used to
+    warn that its bar reached inf of |Gamma|): the power-law fit fails with the general path's
+    error, and the guard says nothing."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         with pytest.raises(gravpy.errors.OutOfRangeError, match="finite and > 0 for a power-law fit"):
             gravpy.table2(harmonics=[1], force=True)
-    assert len([w for w in caught if issubclass(w.category, NumericalAccuracyWarning)]) == 1
+    assert [w for w in caught if issubclass(w.category, NumericalAccuracyWarning)] == []
 
 
 def test_the_checks_come_in_the_sweep_s_order() -> None:
