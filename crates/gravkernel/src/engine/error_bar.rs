@@ -251,18 +251,13 @@ impl Engine {
             let level1 = self.embedded_gamma(&wide, &coarse, mode, cancel)?;
             let level2 = self.embedded_gamma(&wide, &spatially_coarsened(&coarse), mode, cancel)?;
             let nw = wide.harmonics.len();
-            let caps: Vec<f64> = grid
-                .configurations
+            let caps: Vec<f64> = turning
                 .iter()
-                .flat_map(|config| {
-                    let turning: Vec<bool> = config
-                        .directions()
+                .flat_map(|t| {
+                    let on: Vec<bool> = t.iter().map(|&t| t > 0.0).collect();
+                    grid.distances
                         .iter()
-                        .map(|d| *d != Direction::Off)
-                        .collect();
-                    grid.distances.iter().map(move |&d0| {
-                        order_drop_rate(&self.setup, &self.resolution, &turning, d0)
-                    })
+                        .map(move |&d0| order_drop_rate(&self.setup, &self.resolution, &on, d0))
                 })
                 .collect();
             let mut estimate: Vec<f64> = full

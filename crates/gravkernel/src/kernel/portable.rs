@@ -7,6 +7,18 @@ use crate::geometry::PointCloud;
 
 /// The chunked sum in plain Rust.
 pub(super) fn portable_sum(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
+    chunked_sum(nodes, src, |r2| 1.0 / (r2 * r2.sqrt()))
+}
+
+/// The chunked loop of every portable path: sum over node blocks and sources of
+/// m (p . d) w(|d|^2), with the interaction's weight `w` of the squared distance (Newton's
+/// r^-3, or a modified law's); inlined, so that each law compiles to its own loop.
+#[inline(always)]
+pub(super) fn chunked_sum(
+    nodes: &PackedNodes,
+    src: &Sources<'_>,
+    weight: impl Fn(f64) -> f64,
+) -> f64 {
     let mut total = 0.0;
     for c in 0..nodes.chunks() {
         let r = c * LANES..(c + 1) * LANES;
@@ -24,8 +36,7 @@ pub(super) fn portable_sum(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
                 let dy = ey - ny[l];
                 let dz = ez - nz[l];
                 let r2 = dx * dx + dy * dy + dz * dz;
-                let inv_r3 = 1.0 / (r2 * r2.sqrt());
-                acc[l] += m * (px[l] * dx + py[l] * dy + pz[l] * dz) * inv_r3;
+                acc[l] += m * (px[l] * dx + py[l] * dy + pz[l] * dz) * weight(r2);
             }
         }
         total += reduce_lanes(acc);

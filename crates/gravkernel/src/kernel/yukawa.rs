@@ -5,7 +5,7 @@
 //! loops are in `x86`, the exponential in `exp`.
 
 use super::exp::exp_neg;
-use super::packed::{reduce_lanes, PackedNodes, Sources, LANES};
+use super::packed::{PackedNodes, Sources};
 use crate::detector::DetectorNodes;
 use crate::geometry::PointCloud;
 
@@ -60,33 +60,12 @@ impl YukawaLaw {
     }
 }
 
-/// The chunked Yukawa sum in plain Rust, the loop of `portable_sum` with the factor.
+/// The chunked Yukawa sum in plain Rust: the loop of `portable_sum` with the factor.
 pub(super) fn portable_sum_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
-    let mut total = 0.0;
-    for c in 0..nodes.chunks() {
-        let r = c * LANES..(c + 1) * LANES;
-        let (nx, ny, nz) = (
-            &nodes.x[r.clone()],
-            &nodes.y[r.clone()],
-            &nodes.z[r.clone()],
-        );
-        let (px, py, pz) = (&nodes.px[r.clone()], &nodes.py[r.clone()], &nodes.pz[r]);
-        let mut acc = [0.0f64; LANES];
-        for e in 0..src.m.len() {
-            let (ex, ey, ez, m) = (src.x[e], src.y[e], src.z[e], src.m[e]);
-            for l in 0..LANES {
-                let dx = ex - nx[l];
-                let dy = ey - ny[l];
-                let dz = ez - nz[l];
-                let r2 = dx * dx + dy * dy + dz * dz;
-                let dist = r2.sqrt();
-                let s = law.factor(dist) / (r2 * dist);
-                acc[l] += m * (px[l] * dx + py[l] * dy + pz[l] * dz) * s;
-            }
-        }
-        total += reduce_lanes(acc);
-    }
-    total
+    super::portable::chunked_sum(nodes, src, |r2| {
+        let dist = r2.sqrt();
+        law.factor(dist) / (r2 * dist)
+    })
 }
 
 /// The Yukawa sum written as the plain double loop with `f64::exp`: the reference.
