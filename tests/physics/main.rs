@@ -35,5 +35,6 @@ mod mirrors;
 mod paper_numbers;
 mod support;
 mod symmetry;
+mod test_mass;
 mod yukawa;
 mod yukawa_kernel;

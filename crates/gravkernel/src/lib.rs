@@ -124,9 +124,10 @@ pub mod setup;
 ///   of their threads (and of evicted pools' not yet joined) run (feature `parallel`).
 pub mod low_level {
     pub use crate::kernel::{
-        exp_neg, exp_neg_with, field_over_g, field_over_g_yukawa, modal_sum, modal_sum_reference,
-        modal_sum_under, modal_sum_with, modal_sum_yukawa, modal_sum_yukawa_reference,
-        modal_sum_yukawa_with, KernelPath, PackedNodes, YukawaLaw, EXP_UNDERFLOW, EXP_ZERO, LANES,
+        exp_neg, exp_neg_with, field_over_g, field_over_g_yukawa, generalised_magnitudes,
+        generalised_sums, modal_sum, modal_sum_reference, modal_sum_under, modal_sum_with,
+        modal_sum_yukawa, modal_sum_yukawa_reference, modal_sum_yukawa_with, KernelPath,
+        PackedNodes, YukawaLaw, EXP_UNDERFLOW, EXP_ZERO, LANES,
     };
     #[cfg(feature = "parallel")]
     pub use crate::parallel::{
@@ -134,12 +135,16 @@ pub mod low_level {
     };
 }
 
-pub use detector::{BendingMode, DetectorNodes, FreeFreeBeam, Mode, ModeFunction, SampledMode};
+pub use detector::{
+    BendingMode, DetectorNodes, FreeFreeBeam, GeneralisedNodes, Mode, ModeFunction, SampledMode,
+    TestMass, TestMassShape, RIGID_COORDINATES,
+};
 pub use engine::DEFAULT_SERIES_TOLERANCE;
 pub use engine::{
     all_configurations, all_names, body_field, body_field_limited, body_field_yukawa,
     gravitational_wave_power, BoundedSeries, Configuration, Direction, Engine, ErrorBar,
-    FieldLimits, FieldSource, Response, ResponseGrid, Sweep, SweepGrid,
+    FieldLimits, FieldSource, Response, ResponseGrid, Rigid, Suspension, Sweep, SweepGrid,
+    TestMassEngine, TestMassResponse, TestMassSweep,
 };
 pub use error::{Error, Result};
 pub use geometry::{Bar, Body, BodyShape, Hole, PointCloud};
@@ -151,7 +156,7 @@ pub use numerics::{
 pub use parallel::with_threads;
 #[cfg(feature = "schema")]
 pub use setup::setup_json_schema;
-pub use setup::{Setup, SetupSpec, Yukawa, G_CODATA_2018};
+pub use setup::{Setup, SetupSpec, TestMassSetup, Yukawa, G_CODATA_2018};
 /// The linear-algebra and complex-number crates of the public signatures (e.g.
 /// [`PointCloud::place_into`] takes a `nalgebra::Vector3`), so that an embedder needs no
 /// dependency of its own on them, nor has to match their versions.

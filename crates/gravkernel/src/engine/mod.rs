@@ -16,6 +16,9 @@ mod mirror_fold;
 pub mod precision_guard;
 mod quadrature_indicator;
 pub mod response;
+pub mod rigid_engine;
+mod rigid_error;
+pub mod rigid_response;
 pub mod rotor_forces;
 pub mod roundoff;
 pub mod sweep;
@@ -34,6 +37,8 @@ pub use response::{
     gravitational_wave_power, gravitational_wave_power_of_inertia, rotor_gravitational_wave_power,
     Response,
 };
+pub use rigid_engine::{Rigid, TestMassEngine, TestMassSweep};
+pub use rigid_response::{Suspension, TestMassResponse};
 pub use sweep::{max_harmonic, Engine, Sweep, TASK_INTERACTIONS};
 
 #[cfg(test)]

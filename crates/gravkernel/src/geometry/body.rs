@@ -3,9 +3,13 @@
 
 use super::cloud::PointCloud;
 use super::cylinder::{Cylinder, Hole};
+use super::sector::Sector;
 use crate::error::{check_finite, Result};
 use crate::numerics::BodyRule;
 use std::sync::atomic::AtomicBool;
+
+/// Most parts on one rotor.
+pub const MAX_PARTS: usize = 64;
 
 /// Shapes of general transmitter bodies (issue 4).
 #[derive(Debug, Clone, PartialEq)]
@@ -25,12 +29,32 @@ pub enum BodyShape {
     },
     /// Arbitrary point masses in the body's frame (origin on the rotation axis).
     Points(PointCloud),
+    /// A homogeneous annular sector (axis along z), its opening centred on the body's +x
+    /// axis (Virgo's calibrator rotors).
+    Sector {
+        /// Inner radius, m.
+        inner_radius: f64,
+        /// Outer radius, m.
+        outer_radius: f64,
+        /// Opening angle, rad.
+        opening: f64,
+        /// Height along z, m.
+        height: f64,
+        /// Density, kg/m^3.
+        density: f64,
+    },
+    /// Several parts turning as one rotor (a calibrator's masses in their holder): each part
+    /// is a body whose `x`, `y`, `z` place its own axis in the rotor's frame and whose
+    /// `phase_offset` turns it about that axis. Parts do not nest.
+    Parts(Vec<Body>),
 }
 
 /// A [`BodyShape`] borrowed as the type that does the work for its kind.
 enum Kind<'a> {
     Cylinder(Cylinder<'a>),
     Points(&'a PointCloud),
+    Sector(Sector),
+    Parts(&'a [Body]),
 }
 
 impl BodyShape {
@@ -50,6 +74,20 @@ impl BodyShape {
                 holes,
             }),
             BodyShape::Points(cloud) => Kind::Points(cloud),
+            BodyShape::Sector {
+                inner_radius,
+                outer_radius,
+                opening,
+                height,
+                density,
+            } => Kind::Sector(Sector {
+                inner_radius: *inner_radius,
+                outer_radius: *outer_radius,
+                opening: *opening,
+                height: *height,
+                density: *density,
+            }),
+            BodyShape::Parts(parts) => Kind::Parts(parts),
         }
     }
 }
@@ -96,6 +134,28 @@ impl Body {
         match self.shape.kind() {
             Kind::Cylinder(cylinder) => cylinder.validate_as(name, cancel),
             Kind::Points(cloud) => cloud.validate_as_body(f),
+            Kind::Sector(sector) => sector.validate_as(name),
+            Kind::Parts(parts) => {
+                if parts.is_empty() || parts.len() > MAX_PARTS {
+                    return Err(crate::Error::OutOfRange {
+                        field: f("parts"),
+                        value: parts.len() as f64,
+                        allowed: format!("from 1 to {MAX_PARTS} parts"),
+                    });
+                }
+                for (j, part) in parts.iter().enumerate() {
+                    let part_name = format!("{name}.parts[{j}]");
+                    if matches!(part.shape, BodyShape::Parts(_)) {
+                        return Err(crate::Error::Invalid {
+                            field: format!("{part_name}.kind"),
+                            reason: "parts do not nest: a part is a cylinder, sector or points"
+                                .into(),
+                        });
+                    }
+                    part.validate_as_cancellable(&part_name, cancel)?;
+                }
+                Ok(())
+            }
         }
     }
 
@@ -105,6 +165,11 @@ impl Body {
             BodyShape::Cylinder { radius, .. } => *radius,
             BodyShape::Points(c) => (0..c.len())
                 .map(|i| c.x[i].hypot(c.y[i]))
+                .fold(0.0, f64::max),
+            BodyShape::Sector { outer_radius, .. } => *outer_radius,
+            BodyShape::Parts(parts) => parts
+                .iter()
+                .map(|p| p.x.hypot(p.y) + p.swept_radius())
                 .fold(0.0, f64::max),
         }
     }
@@ -119,6 +184,16 @@ impl Body {
                         (lo.min(*z), hi.max(*z))
                     })
             }
+            BodyShape::Sector { height, .. } => (-0.5 * height, 0.5 * height),
+            BodyShape::Parts(parts) => parts
+                .iter()
+                .map(|p| {
+                    let (lo, hi) = p.z_extent();
+                    (p.z + lo, p.z + hi)
+                })
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (a, b)| {
+                    (lo.min(a), hi.max(b))
+                }),
         }
     }
 
@@ -128,6 +203,10 @@ impl Body {
         match self.shape.kind() {
             Kind::Cylinder(cylinder) => cylinder.point_count(rule),
             Kind::Points(cloud) => cloud.len(),
+            Kind::Sector(sector) => sector.point_count(rule),
+            Kind::Parts(parts) => parts
+                .iter()
+                .fold(0usize, |n, p| n.saturating_add(p.point_count(rule))),
         }
     }
 
@@ -136,6 +215,21 @@ impl Body {
         match self.shape.kind() {
             Kind::Cylinder(cylinder) => cylinder.point_cloud(rule),
             Kind::Points(cloud) => cloud.clone(),
+            Kind::Sector(sector) => sector.point_cloud(rule),
+            Kind::Parts(parts) => {
+                let mut all = PointCloud::default();
+                let mut placed = PointCloud::default();
+                for p in parts {
+                    let centre = nalgebra::Vector3::new(p.x, p.y, p.z);
+                    p.point_cloud(rule)
+                        .place_into(p.phase_offset, centre, &mut placed);
+                    all.x.extend_from_slice(&placed.x);
+                    all.y.extend_from_slice(&placed.y);
+                    all.z.extend_from_slice(&placed.z);
+                    all.m.extend_from_slice(&placed.m);
+                }
+                all
+            }
         }
     }
 

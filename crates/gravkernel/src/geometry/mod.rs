@@ -12,9 +12,10 @@ pub mod cylinder;
 mod hole_overlap;
 pub mod prism;
 pub mod rod;
+mod sector;
 
 pub use bar::Bar;
-pub use body::{Body, BodyShape};
+pub use body::{Body, BodyShape, MAX_PARTS};
 pub use cloud::PointCloud;
 pub use cylinder::Hole;
 pub use prism::Cuboid;

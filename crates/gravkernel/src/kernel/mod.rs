@@ -29,6 +29,7 @@
 
 mod dispatch;
 mod exp;
+mod generalised;
 mod packed;
 mod portable;
 #[cfg(target_arch = "x86_64")]
@@ -42,6 +43,7 @@ pub use dispatch::{
     modal_sum_yukawa_with, KernelPath,
 };
 pub use exp::{exp_neg, EXP_UNDERFLOW, EXP_ZERO};
+pub use generalised::{generalised_magnitudes, generalised_sums};
 pub use packed::{PackedNodes, LANES};
 pub use portable::{field_and_nearest_over_g, field_over_g, modal_sum_reference, term_magnitudes};
 pub use yukawa::{

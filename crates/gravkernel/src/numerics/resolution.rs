@@ -172,6 +172,30 @@ impl Resolution {
         }
     }
 
+    /// The default for a rigid test mass (docs/design.md#rigid-test-masses): 8 Gauss-Legendre
+    /// points along each of the test mass's own coordinates (512 nodes), rotor parts at
+    /// 4 radial x 16 azimuthal x 4 height points, and 32 angles. Its error bar shows where
+    /// a setup needs more (a rotor close to the test mass).
+    pub const fn test_mass() -> Self {
+        Self {
+            bar: Self::converged().bar,
+            detector: DetectorRule {
+                length: AxisRule::new(1, 8),
+                width: AxisRule::new(1, 8),
+                height: AxisRule::new(1, 8),
+            },
+            model: DetectorModel::Volume,
+            angles: 32,
+            half_turn_symmetry: true,
+            bar_model: BarModel::Points,
+            body: BodyRule {
+                radial: AxisRule::new(1, 4),
+                azimuthal: 16,
+                height: AxisRule::new(1, 4),
+            },
+        }
+    }
+
     /// Detector nodes this resolution produces.
     pub fn detector_nodes(&self) -> usize {
         match self.model {

@@ -28,27 +28,62 @@ impl BodySpec {
     /// The body this table describes; errors name `bodies[index]`. Not yet validated
     /// ([`Body::validate`] checks the fields).
     pub fn build(&self, index: usize) -> Result<Body> {
+        self.build_named(&format!("bodies[{index}]"))
+    }
+
+    /// As [`BodySpec::build`], errors naming `name` (`bodies[0].parts[1]` for a part).
+    pub fn build_named(&self, name: &str) -> Result<Body> {
         let need = |v: Option<f64>, key: &str| {
             v.ok_or_else(|| {
-                Error::SetupFile(format!(
-                    "bodies[{index}]: kind = \"{}\" needs `{key}`",
-                    self.kind
-                ))
+                Error::SetupFile(format!("{name}: kind = \"{}\" needs `{key}`", self.kind))
             })
         };
         let forbid = |present: bool, key: &str| {
             if present {
                 Err(Error::SetupFile(format!(
-                    "bodies[{index}]: `{key}` does not apply to kind = \"{}\"",
+                    "{name}: `{key}` does not apply to kind = \"{}\"",
                     self.kind
                 )))
             } else {
                 Ok(())
             }
         };
+        let points_given = !self.masses.is_empty() || !self.x_points.is_empty();
+        if self.kind != "sector" {
+            forbid(self.opening_angle_deg.is_some(), "opening_angle_deg")?;
+        }
+        if self.kind != "parts" {
+            forbid(!self.parts.is_empty(), "parts")?;
+        }
         let shape = match self.kind.as_str() {
+            "sector" => {
+                forbid(points_given, "x_points/masses")?;
+                forbid(!self.holes.is_empty(), "holes")?;
+                BodyShape::Sector {
+                    inner_radius: self.inner_radius.unwrap_or(0.0),
+                    outer_radius: need(self.radius, "radius")?,
+                    opening: need(self.opening_angle_deg, "opening_angle_deg")?.to_radians(),
+                    height: need(self.height, "height")?,
+                    density: need(self.density, "density")?,
+                }
+            }
+            "parts" => {
+                forbid(points_given, "x_points/masses")?;
+                forbid(!self.holes.is_empty(), "holes")?;
+                forbid(
+                    self.radius.is_some() || self.density.is_some() || self.height.is_some(),
+                    "radius/height/density",
+                )?;
+                BodyShape::Parts(
+                    self.parts
+                        .iter()
+                        .enumerate()
+                        .map(|(j, p)| p.build_named(&format!("{name}.parts[{j}]")))
+                        .collect::<Result<_>>()?,
+                )
+            }
             "cylinder" => {
-                forbid(!self.masses.is_empty() || !self.x_points.is_empty(), "x_points/masses")?;
+                forbid(points_given, "x_points/masses")?;
                 BodyShape::Cylinder {
                     radius: need(self.radius, "radius")?,
                     inner_radius: self.inner_radius.unwrap_or(0.0),
@@ -78,7 +113,7 @@ impl BodySpec {
             }
             other => {
                 return Err(Error::SetupFile(format!(
-                    "bodies[{index}].kind = \"{other}\" is not allowed: use \"cylinder\" or \"points\" (bars go in [[bars]])"
+                    "{name}.kind = \"{other}\" is not allowed: use \"cylinder\", \"sector\", \"points\" or \"parts\" (bars go in [[bars]])"
                 )))
             }
         };
@@ -92,7 +127,7 @@ impl BodySpec {
     }
 
     /// The table that describes `b`.
-    fn from_body(b: &Body) -> Self {
+    pub(super) fn from_body(b: &Body) -> Self {
         let mut spec = BodySpec {
             kind: String::new(),
             x: b.x,
@@ -108,6 +143,8 @@ impl BodySpec {
             y_points: Vec::new(),
             z_points: Vec::new(),
             masses: Vec::new(),
+            opening_angle_deg: None,
+            parts: Vec::new(),
         };
         match &b.shape {
             BodyShape::Cylinder {
@@ -139,6 +176,24 @@ impl BodySpec {
                 spec.z_points = c.z.clone();
                 spec.masses = c.m.clone();
             }
+            BodyShape::Sector {
+                inner_radius,
+                outer_radius,
+                opening,
+                height,
+                density,
+            } => {
+                spec.kind = "sector".into();
+                spec.radius = Some(*outer_radius);
+                spec.inner_radius = Some(*inner_radius);
+                spec.opening_angle_deg = Some(opening.to_degrees());
+                spec.height = Some(*height);
+                spec.density = Some(*density);
+            }
+            BodyShape::Parts(parts) => {
+                spec.kind = "parts".into();
+                spec.parts = parts.iter().map(BodySpec::from_body).collect();
+            }
         }
         spec
     }
@@ -154,11 +209,36 @@ impl SetupSpec {
     /// set (see [`Setup::validate_cancellable`]).
     pub fn build_cancellable(&self, cancel: &AtomicBool) -> Result<Setup> {
         let d = &self.detector;
+        if self.is_test_mass() {
+            return Err(Error::Invalid {
+                field: "detector.kind".into(),
+                reason: "\"test-mass\" here needs a beam: a test-mass setup is a \
+                         TestMassSetup (SetupSpec::build_test_mass)"
+                    .into(),
+            });
+        }
+        d.check_kind_keys(
+            "beam",
+            &[
+                ("shape", d.shape.is_some()),
+                ("radius", d.radius.is_some()),
+                ("flat_width", d.flat_width.is_some()),
+            ],
+        )?;
+        let need = |v: Option<f64>, key: &str| {
+            v.ok_or_else(|| Error::SetupFile(format!("[detector]: missing field `{key}`")))
+        };
+        let (length, width, height) = (
+            need(d.length, "length")?,
+            need(d.width, "width")?,
+            need(d.height, "height")?,
+        );
+        let quality_factor = need(d.quality_factor, "quality_factor")?;
         let bending_stiffness = match (d.bending_stiffness, d.youngs_modulus) {
             (Some(ei), None) => ei,
             (None, Some(e)) => {
                 crate::error::check_positive("detector.youngs_modulus", e, "Pa")?;
-                FreeFreeBeam::stiffness_from_youngs_modulus(e, d.width, d.height)
+                FreeFreeBeam::stiffness_from_youngs_modulus(e, width, height)
             }
             (Some(_), Some(_)) => {
                 return Err(Error::SetupFile(
@@ -173,12 +253,12 @@ impl SetupSpec {
         };
         let setup = Setup {
             detector: FreeFreeBeam {
-                length: d.length,
-                width: d.width,
-                height: d.height,
+                length,
+                width,
+                height,
                 mass: d.mass,
                 bending_stiffness,
-                quality_factor: d.quality_factor,
+                quality_factor,
                 resonance_frequency: d.resonance_frequency,
             },
             bars: self.bars.iter().map(BarSpec::build).collect(),
@@ -203,13 +283,17 @@ impl SetupSpec {
             gravitational_constant: Some(setup.gravitational_constant),
             misalignment_deg: setup.misalignment.to_degrees(),
             detector: DetectorSpec {
-                length: d.length,
-                width: d.width,
-                height: d.height,
+                kind: None,
+                shape: None,
+                length: Some(d.length),
+                width: Some(d.width),
+                height: Some(d.height),
+                radius: None,
+                flat_width: None,
                 mass: d.mass,
                 bending_stiffness: Some(d.bending_stiffness),
                 youngs_modulus: None,
-                quality_factor: d.quality_factor,
+                quality_factor: Some(d.quality_factor),
                 resonance_frequency: d.resonance_frequency,
             },
             bars: setup

@@ -8,6 +8,7 @@ pub mod experiment;
 #[cfg(feature = "schema")]
 pub mod schema;
 pub mod spec;
+pub mod test_mass_setup;
 #[cfg(feature = "serde")]
 pub mod toml_file;
 pub mod validation;
@@ -17,6 +18,7 @@ pub use experiment::{Setup, G_CODATA_2018};
 #[cfg(feature = "schema")]
 pub use schema::setup_json_schema;
 pub use spec::{BarSpec, BodySpec, DetectorSpec, HoleSpec, SetupSpec, YukawaSpec};
+pub use test_mass_setup::TestMassSetup;
 pub use yukawa::Yukawa;
 
 #[cfg(test)]

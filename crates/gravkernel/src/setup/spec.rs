@@ -13,24 +13,106 @@ use schemars::JsonSchema;
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
-/// The detector: a free-free Euler-Bernoulli beam along x (from x = 0 to its length), bending
-/// along y (its width), z up. Give `bending_stiffness` or `youngs_modulus`, not both.
+/// The detector: `kind = "beam"` (the default), a free-free Euler-Bernoulli beam along x
+/// (from x = 0 to its length), bending along y (its width), z up, given `bending_stiffness` or
+/// `youngs_modulus`, not both; or `kind = "test-mass"`, a rigid test mass centred at the origin
+/// with its axis along x, the sensing axis, of `shape` "cylinder" (radius, length, optional
+/// flat_width), "cuboid" (length, width, height) or "sphere" (radius).
+///
+/// Each key that applies to one kind or shape only lists it in `x-kinds`; `x-required-for`
+/// names those that need it.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "schema", derive(JsonSchema))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-#[cfg_attr(feature = "schema", schemars(extend("x-table" = "[detector]")))]
+#[cfg_attr(feature = "schema", schemars(extend(
+    "x-table" = "[detector]",
+    "x-kind-summaries" = {
+        "beam": "The detector beam: a free-free Euler-Bernoulli beam along x, bending along y.",
+        "test-mass": "A rigid test mass (a calibrator's suspended mirror), centred at the origin with its axis along x; its shape is a cylinder, cuboid or sphere."
+    }
+)))]
 pub struct DetectorSpec {
-    /// size along x, the beam axis
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
-    pub length: f64,
-    /// size along y, the bending direction
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
-    pub width: f64,
+    /// the kind of detector: "beam" (the default) or "test-mass"
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "enum" = ["beam", "test-mass"], "default" = "beam")))]
+    pub kind: Option<String>,
+    /// shape of a test mass: "cylinder", "cuboid" or "sphere"
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "-",
+        "enum" = ["cylinder", "cuboid", "sphere"],
+        "x-kinds" = ["test-mass"],
+        "x-required-for" = ["test-mass"]
+    )))]
+    pub shape: Option<String>,
+    /// size along x, the beam's or the test mass's axis
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "m",
+        "exclusiveMinimum" = 0,
+        "x-kinds" = ["beam", "test-mass"],
+        "x-required-for" = ["beam", "test-mass cylinder", "test-mass cuboid"]
+    )))]
+    pub length: Option<f64>,
+    /// size along y, the beam's bending direction (a cuboid test mass's width)
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "m",
+        "exclusiveMinimum" = 0,
+        "x-kinds" = ["beam", "test-mass"],
+        "x-required-for" = ["beam", "test-mass cuboid"]
+    )))]
+    pub width: Option<f64>,
     /// size along z
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "exclusiveMinimum" = 0)))]
-    pub height: f64,
-    /// mass of the beam
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "m",
+        "exclusiveMinimum" = 0,
+        "x-kinds" = ["beam", "test-mass"],
+        "x-required-for" = ["beam", "test-mass cuboid"]
+    )))]
+    pub height: Option<f64>,
+    /// radius of a cylinder or sphere test mass
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "m",
+        "exclusiveMinimum" = 0,
+        "x-kinds" = ["test-mass"],
+        "x-required-for" = ["test-mass cylinder", "test-mass sphere"]
+    )))]
+    pub radius: Option<f64>,
+    /// chord width of each of a cylinder test mass's two flats, vertical planes parallel to
+    /// its axis at y = +-sqrt(radius^2 - (flat_width/2)^2) (default: no flats)
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "m",
+        "exclusiveMinimum" = 0,
+        "x-kinds" = ["test-mass"]
+    )))]
+    pub flat_width: Option<f64>,
+    /// mass of the beam or test mass (a test mass with flats keeps it)
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0)))]
     pub mass: f64,
     /// E I_z of bending along y
@@ -38,24 +120,28 @@ pub struct DetectorSpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa m^4", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa m^4", "exclusiveMinimum" = 0, "x-kinds" = ["beam"])))]
     pub bending_stiffness: Option<f64>,
     /// Young's modulus E, instead of bending_stiffness (I_z = height width^3 / 12)
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0, "x-kinds" = ["beam"])))]
     pub youngs_modulus: Option<f64>,
     /// Q of the first bending mode
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "exclusiveMinimum" = 0)))]
-    pub quality_factor: f64,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "exclusiveMinimum" = 0, "x-kinds" = ["beam"], "x-required-for" = ["beam"])))]
+    pub quality_factor: Option<f64>,
     /// measured first bending resonance f0 (default: from the stiffness)
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Hz", "exclusiveMinimum" = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "Hz", "exclusiveMinimum" = 0, "x-kinds" = ["beam"])))]
     pub resonance_frequency: Option<f64>,
 }
 
@@ -145,12 +231,14 @@ pub struct HoleSpec {
     "x-table" = "[[bodies]]",
     "x-kind-summaries" = {
         "cylinder": "A general rotor after the bars: a homogeneous disc or annulus turning about its own vertical axis, with optional holes (a Newtonian calibrator's rotor).",
-        "points": "A general rotor after the bars: point masses turning rigidly about a vertical axis."
+        "points": "A general rotor after the bars: point masses turning rigidly about a vertical axis.",
+        "sector": "A general rotor after the bars: a homogeneous annular sector (radius, inner_radius, opening_angle_deg, height, density), its opening centred on the body's x axis (Virgo's calibrator).",
+        "parts": "A general rotor after the bars made of several parts turning as one (a calibrator's masses in their holder): [[bodies.parts]] tables."
     }
 )))]
 pub struct BodySpec {
-    /// the kind of body: "cylinder" or "points"
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "enum" = ["cylinder", "points"])))]
+    /// the kind of body: "cylinder", "sector", "points" or "parts"
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "enum" = ["cylinder", "sector", "points", "parts"])))]
     pub kind: String,
     /// rotation axis along the detector axis
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m")))]
@@ -175,8 +263,8 @@ pub struct BodySpec {
     #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "m",
         "exclusiveMinimum" = 0,
-        "x-kinds" = ["cylinder"],
-        "x-required-for" = ["cylinder"]
+        "x-kinds" = ["cylinder", "sector"],
+        "x-required-for" = ["cylinder", "sector"]
     )))]
     pub radius: Option<f64>,
     /// inner radius of an annulus
@@ -184,7 +272,7 @@ pub struct BodySpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["cylinder"]), range(min = 0)))]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "m", "x-kinds" = ["cylinder", "sector"]), range(min = 0)))]
     pub inner_radius: Option<f64>,
     /// size along z
     #[cfg_attr(
@@ -194,11 +282,11 @@ pub struct BodySpec {
     #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "m",
         "exclusiveMinimum" = 0,
-        "x-kinds" = ["cylinder"],
-        "x-required-for" = ["cylinder"]
+        "x-kinds" = ["cylinder", "sector"],
+        "x-required-for" = ["cylinder", "sector"]
     )))]
     pub height: Option<f64>,
-    /// density of the disc
+    /// density of the disc or sector
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
@@ -206,8 +294,8 @@ pub struct BodySpec {
     #[cfg_attr(feature = "schema", schemars(extend(
         "x-unit" = "kg m^-3",
         "exclusiveMinimum" = 0,
-        "x-kinds" = ["cylinder"],
-        "x-required-for" = ["cylinder"]
+        "x-kinds" = ["cylinder", "sector"],
+        "x-required-for" = ["cylinder", "sector"]
     )))]
     pub density: Option<f64>,
     /// holes through the disc: `[[bodies.holes]]` tables
@@ -252,6 +340,28 @@ pub struct BodySpec {
         )
     ))]
     pub masses: Vec<f64>,
+    /// opening angle of a sector, centred on the body's x axis
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend(
+        "x-unit" = "deg",
+        "exclusiveMinimum" = 0,
+        "maximum" = 360,
+        "x-kinds" = ["sector"],
+        "x-required-for" = ["sector"]
+    )))]
+    pub opening_angle_deg: Option<f64>,
+    /// the parts of one rotor: `[[bodies.parts]]` tables, each a cylinder, sector or points
+    /// body whose x, y, z place its own axis in the rotor's frame and whose phase_offset_deg
+    /// turns it about that axis
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-", "x-kinds" = ["parts"], "x-required-for" = ["parts"])))]
+    pub parts: Vec<BodySpec>,
 }
 
 /// A whole setup file: the keys before the first table, then the tables.
@@ -282,7 +392,7 @@ pub struct SetupSpec {
         "default" = 0.0
     )))]
     pub misalignment_deg: f64,
-    /// the detector beam: the `[detector]` table
+    /// the detector, a beam or a test mass: the `[detector]` table
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub detector: DetectorSpec,
     /// the transmitter bars, bar 1 first: `[[bars]]` tables

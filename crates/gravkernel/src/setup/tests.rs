@@ -73,7 +73,12 @@ mod setup_file {
         let err = SetupSpec::from_toml_str(&typo).unwrap_err().to_string();
         assert!(err.contains("mas") && err.contains("bars[0]"), "{err}");
         let missing = ISSUE_EXAMPLE.replace("quality_factor = 44819", "");
-        let err = SetupSpec::from_toml_str(&missing).unwrap_err().to_string();
+        // A beam's own keys are optional in the schema (a test mass has none of them), so
+        // their absence is found when the spec is built.
+        let err = SetupSpec::from_toml_str(&missing)
+            .and_then(|s| s.build())
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("quality_factor"), "{err}");
         let text = ISSUE_EXAMPLE.replace("mass = 0.9708", "mass = \"heavy\"");
         let err = SetupSpec::from_toml_str(&text).unwrap_err().to_string();
@@ -186,8 +191,8 @@ mod schema {
                 keys += 1;
             }
         }
-        // 2 + 4 top-level keys, 8 detector, 9 bar, 4 hole, 14 body and 2 yukawa keys.
-        assert_eq!(keys, 43);
+        // 2 + 4 top-level keys, 12 detector, 9 bar, 4 hole, 16 body and 2 yukawa keys.
+        assert_eq!(keys, 49);
     }
 
     #[test]
@@ -207,10 +212,8 @@ mod schema {
                 .collect()
         };
         assert_eq!(required(&schema), ["detector"]);
-        assert_eq!(
-            required(&defs["DetectorSpec"]),
-            ["length", "width", "height", "mass", "quality_factor"]
-        );
+        // The beam's and the test mass's own keys are required per kind (`x-required-for`).
+        assert_eq!(required(&defs["DetectorSpec"]), ["mass"]);
         assert_eq!(
             required(&defs["BarSpec"]),
             ["length", "width", "height", "mass", "x"]
@@ -221,8 +224,8 @@ mod schema {
             .unwrap()
             .keys()
             .collect();
-        assert_eq!(detector[0], "length");
-        assert_eq!(detector[7], "resonance_frequency");
+        assert_eq!(detector[0], "kind");
+        assert_eq!(detector[11], "resonance_frequency");
     }
 
     #[test]
