@@ -32,7 +32,10 @@ if TYPE_CHECKING:
     from ._engine.fields import field
     from ._engine.resolution import AxisRule, BodyRule, Resolution
     from ._engine.rotor_forces import RotorSeries, modal_forces, rotor_series
-    from ._engine.setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, Yukawa, paper_setup
+    from ._engine.setups import (
+        Bar, Cylinder, Detector, Hole, PointBody, Rotor, Sector, Setup, Yukawa, paper_setup,
+    )
+    from ._engine.test_masses import TestMass, TestMassResponse, TestMassResult, TestMassSetup
     from ._engine.sweep import NumericalAccuracyWarning, SweepResult, sweep
     from .analysis.budget import Budget, BudgetRow, Systematics, measurement_budget, paper_budget
     from .analysis.dynamics.energy import EnergyFlow, energy_flow
@@ -88,6 +91,12 @@ _LAZY: dict[str, str] = {
     "Detector": "._engine.setups",
     "Hole": "._engine.setups",
     "PointBody": "._engine.setups",
+    "Rotor": "._engine.setups",
+    "Sector": "._engine.setups",
+    "TestMass": "._engine.test_masses",
+    "TestMassResponse": "._engine.test_masses",
+    "TestMassResult": "._engine.test_masses",
+    "TestMassSetup": "._engine.test_masses",
     "Setup": "._engine.setups",
     "Yukawa": "._engine.setups",
     "paper_setup": "._engine.setups",
@@ -164,6 +173,12 @@ __all__ = [
     "G_CODATA_2018",
     "Bar",
     "Cylinder",
+    "Sector",
+    "Rotor",
+    "TestMass",
+    "TestMassSetup",
+    "TestMassResult",
+    "TestMassResponse",
     "Hole",
     "PointBody",
     "BodyRule",

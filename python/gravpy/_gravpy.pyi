@@ -18,6 +18,11 @@ __all__ = [
     "default_resolution",
     "detector_properties",
     "energy_flow",
+    "test_mass_check_distance",
+    "test_mass_properties",
+    "test_mass_resolution",
+    "test_mass_response",
+    "test_mass_sweep",
     "field",
     "fit_power_law",
     "gravitational_wave_power",
@@ -179,3 +184,26 @@ def modal_response(
 def energy_flow(
     setup: dict[str, Any], config: str, harmonic: int, coefficient: tuple[float, float]
 ) -> dict[str, Any]: ...
+
+def test_mass_sweep(
+    setup: dict[str, Any],
+    d0: list[float],
+    resolution: dict[str, Any],
+    configs: list[str],
+    harmonics: list[int],
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], object]] = None,
+    force: bool = False,
+    error_estimate: bool = True,
+) -> dict[str, Any]: ...
+def test_mass_response(
+    setup: dict[str, Any],
+    coefficients: npt.NDArray[np.complex128],
+    harmonics: list[int],
+    rotor_frequency: float,
+    pendulum_frequency: float = 0.0,
+    quality_factor: float = ...,
+) -> dict[str, Any]: ...
+def test_mass_properties(setup: dict[str, Any]) -> dict[str, Any]: ...
+def test_mass_resolution() -> dict[str, Any]: ...
+def test_mass_check_distance(setup: dict[str, Any], d0: float) -> None: ...

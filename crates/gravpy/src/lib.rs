@@ -7,6 +7,7 @@ mod dynamics;
 mod embedding;
 mod errors;
 mod table2;
+mod test_mass;
 
 use convert::{resolution_from_py, setup_from_py, to_py};
 use errors::{conversion_error, interruptible, KernelError};
@@ -26,21 +27,32 @@ fn paper_setup(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 #[pyfunction]
 fn parse_setup<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     let spec = SetupSpec::from_toml_str(text).map_err(KernelError)?;
-    interruptible(py, |cancel| spec.build_cancellable(cancel))?;
+    build_either(py, &spec)?;
     to_py(py, &spec)
 }
 
 /// Validates a setup dict; raises `ValueError` naming the field.
 #[pyfunction]
 fn validate_setup(setup: &Bound<'_, PyAny>) -> PyResult<()> {
-    setup_from_py(setup).map(|_| ())
+    let spec: SetupSpec = depythonize(setup).map_err(|e| conversion_error("setup", e))?;
+    build_either(setup.py(), &spec)
+}
+
+/// Validates `spec` as a beam's setup or, with `[detector] kind = "test-mass"`, a test
+/// mass's, watching for Ctrl-C.
+fn build_either(py: Python<'_>, spec: &SetupSpec) -> PyResult<()> {
+    if spec.is_test_mass() {
+        interruptible(py, |cancel| spec.build_test_mass_cancellable(cancel)).map(|_| ())
+    } else {
+        interruptible(py, |cancel| spec.build_cancellable(cancel)).map(|_| ())
+    }
 }
 
 /// The setup dict written as TOML.
 #[pyfunction]
 fn setup_to_toml(setup: &Bound<'_, PyAny>) -> PyResult<String> {
     let spec: SetupSpec = depythonize(setup).map_err(|e| conversion_error("setup", e))?;
-    interruptible(setup.py(), |cancel| spec.build_cancellable(cancel))?;
+    build_either(setup.py(), &spec)?;
     Ok(spec.to_toml_string().map_err(KernelError)?)
 }
 
@@ -195,6 +207,11 @@ fn _gravpy(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gravitational_wave_power, m)?)?;
     m.add_function(wrap_pyfunction!(fit_power_law, m)?)?;
     m.add_function(wrap_pyfunction!(compute::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(test_mass::test_mass_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(test_mass::test_mass_response, m)?)?;
+    m.add_function(wrap_pyfunction!(test_mass::test_mass_properties, m)?)?;
+    m.add_function(wrap_pyfunction!(test_mass::test_mass_resolution, m)?)?;
+    m.add_function(wrap_pyfunction!(test_mass::test_mass_check_distance, m)?)?;
     m.add_function(wrap_pyfunction!(compute::unresolved, m)?)?;
     m.add_function(wrap_pyfunction!(table2::table2, m)?)?;
     m.add_function(wrap_pyfunction!(table2::precision_verdict, m)?)?;

@@ -103,6 +103,13 @@ class Resolution:
         return cls.from_dict(_gravpy.default_resolution())
 
     @classmethod
+    def test_mass(cls) -> "Resolution":
+        """The default of a rigid test mass: 8 Gauss points along each of its own coordinates
+        (``detector_length`` along the axis; ``detector_width``, ``detector_height`` across
+        it, see docs/design.md#rigid-test-masses), rotor parts at 4 x 16 x 4, 32 angles."""
+        return cls.from_dict(_gravpy.test_mass_resolution())
+
+    @classmethod
     def paper(cls) -> "Resolution":
         """The paper's resolution: 99 x 2 x 2 equal bar cells, 64 angles, 576 3D nodes."""
         return cls.from_dict(_gravpy.paper_resolution())

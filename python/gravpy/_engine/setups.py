@@ -17,7 +17,7 @@ from .. import _gravpy
 from .arguments import check_fields, checked
 from ..errors import ArgumentTypeError, InvalidValueError, OutOfRangeError
 
-__all__ = ["Detector", "Bar", "Hole", "Cylinder", "PointBody", "Yukawa", "Setup", "paper_setup"]
+__all__ = ["Detector", "Bar", "Hole", "Cylinder", "PointBody", "Sector", "Rotor", "Yukawa", "Setup", "paper_setup"]
 
 
 @dataclass(frozen=True)
@@ -199,7 +199,89 @@ class PointBody:
         return {k: list(v) if isinstance(v, tuple) else v for k, v in d.items()}
 
 
-Body = Union[Cylinder, PointBody]
+@dataclass(frozen=True)
+class Sector:
+    """A homogeneous annular sector turning about a vertical axis (Virgo's calibrator rotors).
+
+    Its opening is centred on the body's own +x axis; ``phase_offset_deg`` turns it.
+
+    Parameters
+    ----------
+    radius, inner_radius : float
+        Outer and inner radius, m.
+    opening_angle_deg : float
+        Opening angle, degrees (0 < angle <= 360).
+    height : float
+        Thickness along z, m.
+    density : float
+        Density, kg/m^3.
+    x, y, z, phase_offset_deg : float
+        Rotation axis (y relative to d0), m, and phase offset, degrees; as a part of a
+        :class:`Rotor`, its place in the rotor's frame.
+    """
+
+    radius: float
+    opening_angle_deg: float
+    height: float
+    density: float
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    phase_offset_deg: float = 0.0
+    inner_radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[[bodies]]`` table of this body."""
+        d = dataclasses.asdict(self)
+        d["kind"] = "sector"
+        return d
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """Several parts turning as one rotor about a vertical axis (a calibrator's masses).
+
+    Each part (a :class:`Cylinder`, :class:`Sector` or :class:`PointBody`) is placed in the
+    rotor's frame by its own ``x``, ``y``, ``z``, and turned about its own axis by its
+    ``phase_offset_deg``. Parts do not nest.
+
+    Parameters
+    ----------
+    parts : tuple of bodies
+        The parts.
+    x, y, z, phase_offset_deg : float
+        Rotation axis (y relative to d0), m, and phase offset, degrees.
+    """
+
+    parts: tuple[Union[Cylinder, PointBody, Sector], ...]
+    x: float
+    y: float = 0.0
+    z: float = 0.0
+    phase_offset_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        if not isinstance(self.parts, (tuple, list)):
+            raise ArgumentTypeError(f"parts must be a tuple of bodies, got {type(self.parts).__name__}")
+        object.__setattr__(self, "parts", tuple(self.parts))
+        for j, part in enumerate(self.parts):
+            if not isinstance(part, (Cylinder, PointBody, Sector)):
+                raise ArgumentTypeError(
+                    f"parts[{j}] must be a gravpy.Cylinder, Sector or PointBody, got {type(part).__name__}"
+                )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``[[bodies]]`` table of this rotor."""
+        return {
+            "kind": "parts", "x": self.x, "y": self.y, "z": self.z,
+            "phase_offset_deg": self.phase_offset_deg, "parts": [p.to_dict() for p in self.parts],
+        }
+
+
+Body = Union[Cylinder, PointBody, Sector, Rotor]
 
 
 @dataclass(frozen=True)
@@ -239,6 +321,11 @@ def _body_from_dict(data: dict[str, Any]) -> Body:
     if kind == "cylinder":
         holes = tuple(Hole(**h) for h in d.pop("holes", []))
         return Cylinder(**d, holes=holes)
+    if kind == "sector":
+        return Sector(**d)
+    if kind == "parts":
+        parts = tuple(_body_from_dict(p) for p in d.pop("parts", []))
+        return Rotor(parts=parts, **d)  # type: ignore[arg-type]
     return PointBody(**d)
 
 
@@ -281,17 +368,12 @@ class Setup:
                 raise ArgumentTypeError(f"bars[{i}] must be a gravpy.Bar, got {type(bar).__name__}")
             _check_numbers(f"bars[{i}]", bar)
         for i, body in enumerate(self.bodies):
-            if not isinstance(body, (Cylinder, PointBody)):
+            if not isinstance(body, (Cylinder, PointBody, Sector, Rotor)):
                 raise ArgumentTypeError(
-                    f"bodies[{i}] must be a gravpy.Cylinder or gravpy.PointBody, "
+                    f"bodies[{i}] must be a gravpy.Cylinder, Sector, PointBody or Rotor, "
                     f"got {type(body).__name__}"
                 )
-            if isinstance(body, Cylinder):
-                _check_numbers(f"bodies[{i}]", body, skip=("holes",))
-                for h, hole in enumerate(body.holes):
-                    if not isinstance(hole, Hole):
-                        raise ArgumentTypeError(f"bodies[{i}].holes[{h}] must be a gravpy.Hole")
-                    _check_numbers(f"bodies[{i}].holes[{h}]", hole)
+            _check_body(f"bodies[{i}]", body)
         _gravpy.validate_setup(self.to_dict())
 
     def to_dict(self) -> dict[str, Any]:
@@ -368,6 +450,22 @@ class Setup:
     def rotor_count(self) -> int:
         """Number of rotating transmitters: the bars, then the bodies."""
         return len(self.bars) + len(self.bodies)
+
+
+def _check_body(prefix: str, body: object) -> None:
+    """Every number of a body (its holes and parts included) is real and finite."""
+    if isinstance(body, Cylinder):
+        _check_numbers(prefix, body, skip=("holes",))
+        for h, hole in enumerate(body.holes):
+            if not isinstance(hole, Hole):
+                raise ArgumentTypeError(f"{prefix}.holes[{h}] must be a gravpy.Hole")
+            _check_numbers(f"{prefix}.holes[{h}]", hole)
+    elif isinstance(body, Sector):
+        _check_numbers(prefix, body)
+    elif isinstance(body, Rotor):
+        _check_numbers(prefix, body, skip=("parts",))
+        for j, part in enumerate(body.parts):
+            _check_body(f"{prefix}.parts[{j}]", part)
 
 
 def _check_numbers(prefix: str, part: object, skip: tuple[str, ...] = ()) -> None:

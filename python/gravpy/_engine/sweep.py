@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -28,6 +28,7 @@ from .precision_guard import check_precision
 from .progress_bar import distance_progress
 from .resolution import RESOLUTION_AXES, Resolution
 from .setups import Setup, paper_setup
+from .test_masses import TestMassResult, TestMassSetup, test_mass_sweep
 
 if TYPE_CHECKING:
     import pandas
@@ -228,8 +229,46 @@ def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
 
 
 @checked
+@overload
 def sweep(
-    setup: Optional[Setup] = None,
+    setup: TestMassSetup,
+    d0: Union[float, Sequence[float], FloatArray] = ...,
+    *,
+    configs: Union[str, Sequence[str], None] = ...,
+    harmonics: Union[int, Sequence[int]] = ...,
+    resolution: Optional[Resolution] = ...,
+    threads: Optional[int] = ...,
+    progress: bool = ...,
+    mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = ...,
+    error_estimate: bool = ...,
+    tolerance: float = ...,
+    executor: Any = ...,
+    force: bool = ...,
+    error_bar: bool = ...,
+) -> TestMassResult: ...
+
+
+@overload
+def sweep(
+    setup: Optional[Setup] = ...,
+    d0: Union[float, Sequence[float], FloatArray] = ...,
+    *,
+    configs: Union[str, Sequence[str], None] = ...,
+    harmonics: Union[int, Sequence[int]] = ...,
+    resolution: Optional[Resolution] = ...,
+    threads: Optional[int] = ...,
+    progress: bool = ...,
+    mode: Union[str, tuple[npt.ArrayLike, npt.ArrayLike]] = ...,
+    error_estimate: bool = ...,
+    tolerance: float = ...,
+    executor: Any = ...,
+    force: bool = ...,
+    error_bar: bool = ...,
+) -> SweepResult: ...
+
+
+def sweep(
+    setup: Union[Setup, TestMassSetup, None] = None,
     d0: Union[float, Sequence[float], FloatArray] = 0.3,
     *,
     configs: Union[str, Sequence[str], None] = None,
@@ -243,8 +282,14 @@ def sweep(
     executor: Any = None,
     force: bool = False,
     error_bar: bool = True,
-) -> SweepResult:
+) -> Union[SweepResult, TestMassResult]:
     """Compute the modal force harmonics and detector response over distances d0.
+
+    On a :class:`~gravpy.TestMassSetup` it returns a :class:`~gravpy.TestMassResult`
+    instead: the force and torque on the rigid test mass (``.force``, ``.torque``, complex
+    (config, harmonic, distance, 3), |F_n| = 2 |c_n|) with their error bars
+    (``.force_error``, ``.torque_error``, unless ``error_bar=False``); ``mode``,
+    ``error_estimate``, ``tolerance`` and ``executor`` apply to a beam only.
 
     Parameters
     ----------
@@ -296,6 +341,11 @@ def sweep(
         A ValueError: invalid arguments, work over the budget, or (with ``error_bar``) a
         result no larger than its error bar, unless ``force``.
     """
+    if isinstance(setup, TestMassSetup):
+        return test_mass_sweep(
+            setup, d0 if isinstance(d0, (int, float)) else [float(x) for x in d0], configs,
+            harmonics, resolution, threads, progress, force, error_bar,
+        )
     if isinstance(configs, str):  # one name, not its characters
         configs = [configs]
     if not force:

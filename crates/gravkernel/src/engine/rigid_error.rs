@@ -1,18 +1,18 @@
 //! The error bar of a test mass's coefficients (docs/design.md#rigid-test-masses, "error bar").
 //!
 //! Each coefficient's bound is the sum of four parts:
-//! - the test mass's quadrature: the change when its rule is made one step coarser;
-//! - the rotors' quadrature: the same for their rule;
+//! - the test mass's quadrature and the rotors' quadrature, each from the same coefficient
+//!   at its rule made one and two steps coarser (values v, v1, v2): with d1 = |v - v1| and
+//!   d2 = |v1 - v2|, the observed rate is r = d1 / d2, and the base error, about d1 r where
+//!   the rule converges geometrically, is bounded by min(d1, SAFETY d1 r);
 //! - aliasing: twice the largest same-parity coefficient among the last harmonics below
-//!   Nyquist (harmonic n aliases with N - n, of n's parity for even N, and the spectrum of a
-//!   rotor decays beyond those);
+//!   Nyquist (harmonic n aliases with N - n, of n's parity for even N, and a rotor's spectrum
+//!   decays beyond those);
 //! - rounding: a few epsilon per level of the summation tree times the sum of the terms'
 //!   magnitudes.
 //!
-//! A coarser rule's error is at least twice the base one's wherever Gauss-Legendre or the
-//! trapezoid converge geometrically from the coarser step on, so its change bounds the base
-//! error; where it cannot (the rule has nothing to drop), the change towards a finer rule
-//! stands in. The bar is a bound, not an estimate: loose by the convergence rate of one step.
+//! Without evidence of convergence (r >= 1 / SAFETY) the bound is d1 itself: the change of
+//! one step, which bounds the error of a rule converging at least twofold per step.
 
 use super::rigid_engine::{Rigid, TestMassEngine};
 use crate::error::Result;
@@ -24,11 +24,25 @@ use std::sync::atomic::AtomicBool;
 /// Harmonics below Nyquist whose size sets the aliasing part.
 const TAIL_HARMONICS: usize = 4;
 
-/// The comparison engines one error bar needs.
+/// How many times the rate-based estimate d1 r the quadrature part takes.
+const SAFETY: f64 = 3.0;
+
+/// The comparison engines one error bar needs: the test mass's rule, then the rotors', one
+/// and two steps coarser.
 #[derive(Debug)]
 pub(super) struct CoefficientBars {
-    detector: TestMassEngine,
-    body: TestMassEngine,
+    detector: [TestMassEngine; 2],
+    body: [TestMassEngine; 2],
+}
+
+/// The quadrature part from a coefficient `v` and its values one and two steps coarser.
+fn quadrature_bound(v: Complex64, v1: Complex64, v2: Complex64) -> f64 {
+    let (d1, d2) = ((v - v1).norm(), (v1 - v2).norm());
+    if d2 > 0.0 {
+        d1.min(SAFETY * d1 * d1 / d2)
+    } else {
+        d1
+    }
 }
 
 /// One step coarser on an axis: two Gauss points fewer, or half the cells at order <= 2;
@@ -82,15 +96,26 @@ impl CoefficientBars {
                 crate::limits::Budget::unlimited(),
             )
         };
+        let detector = |steps: usize| {
+            let mut rule = base.detector;
+            for _ in 0..steps {
+                rule = compared_detector(rule);
+            }
+            with(Resolution {
+                detector: rule,
+                ..base
+            })
+        };
+        let body = |steps: usize| {
+            let mut rule = base.body;
+            for _ in 0..steps {
+                rule = compared_body(rule);
+            }
+            with(Resolution { body: rule, ..base })
+        };
         Ok(Self {
-            detector: with(Resolution {
-                detector: compared_detector(base.detector),
-                ..base
-            })?,
-            body: with(Resolution {
-                body: compared_body(base.body),
-                ..base
-            })?,
+            detector: [detector(1)?, detector(2)?],
+            body: [body(1)?, body(2)?],
         })
     }
 
@@ -102,8 +127,9 @@ impl CoefficientBars {
         base: &[Rigid<Vec<Complex64>>],
         cancel: &AtomicBool,
     ) -> Result<Vec<Rigid<Vec<f64>>>> {
-        let detector = self.detector.coefficients_cancellable(d0, cancel)?;
-        let body = self.body.coefficients_cancellable(d0, cancel)?;
+        let at = |e: &TestMassEngine| e.coefficients_cancellable(d0, cancel);
+        let (detector, detector2) = (at(&self.detector[0])?, at(&self.detector[1])?);
+        let (body, body2) = (at(&self.body[0])?, at(&self.body[1])?);
         let roundoff = engine.roundoff(d0);
         let angles = engine.resolution().angles;
         Ok((0..base.len())
@@ -127,8 +153,9 @@ impl CoefficientBars {
                                 // An exact zero by symmetry stays one at every resolution.
                                 return 0.0;
                             }
-                            let quadrature = (own[n] - detector[k][c][n]).norm()
-                                + (own[n] - body[k][c][n]).norm();
+                            let quadrature =
+                                quadrature_bound(own[n], detector[k][c][n], detector2[k][c][n])
+                                    + quadrature_bound(own[n], body[k][c][n], body2[k][c][n]);
                             quadrature + 2.0 * tails[n % 2] + roundoff[k][c]
                         })
                         .collect()
