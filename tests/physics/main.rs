@@ -17,7 +17,11 @@
 //!    with the exact prism field;
 //! 7. `fast_kernel`: the fast kernel against the reference double loop, and thread-count
 //!    independence;
-//! 8. `bad_input`: bad input is refused with errors that name the field, and never panics.
+//! 8. `bad_input`: bad input is refused with errors that name the field, and never panics;
+//! 9. `test_mass`, `test_mass_symmetry`, `test_mass_inputs`: the rigid test mass: the LIGO and
+//!    Virgo calibrators' published numbers, the leading-order quadrupole, the shell theorem,
+//!    Newton's third law, the torque as the moment of the force density, mirror and rotation
+//!    symmetries, the suspended response, and bad setup files refused.
 //!
 //! `support` holds the helpers and fixtures they share. Run with
 //! `cargo test --release --test physics -- --nocapture` to see the printed values.
@@ -36,5 +40,7 @@ mod paper_numbers;
 mod support;
 mod symmetry;
 mod test_mass;
+mod test_mass_inputs;
+mod test_mass_symmetry;
 mod yukawa;
 mod yukawa_kernel;
