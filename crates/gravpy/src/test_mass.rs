@@ -197,7 +197,7 @@ pub fn test_mass_properties<'py>(
     Ok(out)
 }
 
-/// The default resolution of a test mass (8 Gauss points per axis, 32 angles).
+/// The default resolution of a test mass (10 Gauss points per axis, 32 angles).
 #[pyfunction]
 pub fn test_mass_resolution(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     crate::convert::to_py(py, &gravkernel::Resolution::test_mass())

@@ -104,7 +104,7 @@ class Resolution:
 
     @classmethod
     def test_mass(cls) -> "Resolution":
-        """The default of a rigid test mass: 8 Gauss points along each of its own coordinates
+        """The default of a rigid test mass: 10 Gauss points along each of its own coordinates
         (``detector_length`` along the axis; ``detector_width``, ``detector_height`` across
         it, see docs/design.md#rigid-test-masses), rotor parts at 4 x 16 x 4, 32 angles."""
         return cls.from_dict(_gravpy.test_mass_resolution())

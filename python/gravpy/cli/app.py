@@ -15,11 +15,12 @@ import shlex
 import sys
 import warnings
 from pathlib import Path
-from typing import Any, NoReturn, Optional, Sequence
+from typing import Any, NoReturn, Optional, Sequence, Union
 
 from .._engine.limits import MAX_D0_COUNT, forcing
 from .._engine.resolution import AxisRule, Resolution
 from .._engine.setups import Setup, paper_setup
+from .._engine.test_masses import TestMassSetup
 from .._gravpy import __version__
 from .._optional import check
 from ..io.files import same_file_as
@@ -119,7 +120,7 @@ def build_parser(command: Optional[str] = None) -> argparse.ArgumentParser:
     return parser
 
 
-def _setup(args: argparse.Namespace) -> Setup:
+def _setup(args: argparse.Namespace) -> Union[Setup, TestMassSetup]:
     if not args.setup:
         return paper_setup()
     # Imported here: the setup-file reader (its schema, its tables) is not needed otherwise.
@@ -237,10 +238,22 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
         if check_dependencies is not None:
             check_dependencies(args)
         setup = _setup(args)
-        res = _resolution(args)
+        run = args.run
+        if isinstance(setup, TestMassSetup):
+            from .test_mass import test_mass_resolution
+
+            run = getattr(args, "run_test_mass", None)
+            if run is None:
+                raise InvalidValueError(
+                    f"--setup {args.setup} is a test mass: `gravpy {args.command}` takes a beam's "
+                    "setup (force, spectrum, setup and plot test-mass-force take a test mass)"
+                )
+            res = test_mass_resolution(args)
+        else:
+            res = _resolution(args)
         progress = not args.json and not args.no_progress and sys.stderr.isatty()
         with forcing(args.force):
-            out = args.run(args, setup, res, progress)
+            out = run(args, setup, res, progress)
         if args.json:
             out["meta"] = provenance(setup, res)
             # Strict JSON: NaN and infinities as null, the same as --out FILE.json.

@@ -15,7 +15,7 @@ from .._engine.limits import MAX_D0_COUNT
 from .._engine.setups import Setup
 from ..analysis.table2_plain import PAPER_TABLE2, table2_distances, table2_rows
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS
-from ..errors import OutOfRangeError
+from ..errors import InvalidValueError, OutOfRangeError
 
 # numpy, the sweep and the Table 2 API are imported by the commands that use them: `gravpy
 # table2` runs without them (gravpy.analysis.table2_plain), unless it needs the labelled result.
@@ -33,15 +33,20 @@ def register(sub: Any, common: argparse.ArgumentParser) -> None:
     t2.add_argument("--method", choices=["nonlinear", "loglog"], default="nonlinear", help="fit (default: %(default)s, as the paper's MATLAB power1)")
 
     force = sub.add_parser("force", parents=[common], help="modal force, Gamma, velocity, displacement and power at d0")
-    force.set_defaults(run=_run_force, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
+    force.set_defaults(run=_run_force, run_test_mass=_run_force_test_mass, out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     force.add_argument("--d0", type=float, required=True, action=AppendDistance, metavar="M", help="distance, m (repeatable)")
     force.add_argument("--harmonic", type=int, action="append", metavar="N", help="harmonic n (repeatable; default: 2 and 4)")
     force.add_argument("--config", action="append", metavar="NAME", help="configuration, e.g. CW-CCW (repeatable; default: all)")
     force.add_argument("--mode", default="bending1", choices=["bending1", "bending2", "bending3", "translation", "rotation"], help="detector mode (default: %(default)s)")
     force.add_argument("--error-estimate", action="store_true", help="replace the default error bar's quadrature and aliasing parts by the full estimate (each resolution axis refined twofold, about 15x the cost)")
+    tm = force.add_argument_group("a test mass's response (--setup with [detector] kind = \"test-mass\")")
+    tm.add_argument("--rotor-frequency", type=float, metavar="HZ", help="rotor frequency f_rot: adds the displacement and angle at n f_rot")
+    tm.add_argument("--pendulum-frequency", type=float, default=0.0, metavar="HZ", help="pendulum resonance of the suspension (default: 0, a free mass)")
+    tm.add_argument("--pendulum-q", type=float, default=math.inf, metavar="Q", help="quality factor of the pendulum (default: undamped)")
+    tm.add_argument("--arm-length", type=float, metavar="M", help="arm length L: adds the strain h = x / L")
 
     spec = sub.add_parser("spectrum", parents=[common], help="harmonic amplitudes 0..16 relative to the static value (Fig. 2a)")
-    spec.set_defaults(run=_run_spectrum)
+    spec.set_defaults(run=_run_spectrum, run_test_mass=_run_spectrum_test_mass)
     spec.add_argument("--d0", type=float, default=0.3, metavar="M", help="distance, m (default: %(default)s)")
     spec.add_argument("--config", default="CCW-CW", metavar="NAME", help="configuration (default: %(default)s)")
     spec.add_argument("--max-harmonic", type=int, default=16, metavar="N", help="highest harmonic (default: %(default)s)")
@@ -94,8 +99,24 @@ def _run_table2(args: argparse.Namespace, setup: Setup, res: Resolution, progres
     return out
 
 
+def _run_force_test_mass(args: argparse.Namespace, setup: Any, res: Resolution, progress: bool) -> dict[str, Any]:
+    from .test_mass import run_force
+
+    return run_force(args, setup, res, progress)
+
+
+def _run_spectrum_test_mass(args: argparse.Namespace, setup: Any, res: Resolution, progress: bool) -> dict[str, Any]:
+    from .test_mass import run_spectrum
+
+    return run_spectrum(args, setup, res, progress)
+
+
 def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
     from .._engine.sweep import sweep
+
+    for option in ("rotor_frequency", "arm_length"):
+        if getattr(args, option) is not None:
+            raise InvalidValueError(f"--{option.replace('_', '-')} applies to a test-mass setup ([detector] kind = \"test-mass\")")
 
     result = sweep(
         setup,

@@ -34,6 +34,7 @@ FIGURE_HELP = {
     "phasors": "per-bar modal forces and their sum in the complex plane (Fig. S5)",
     "prediction": "detector velocity and phase vs d0 with the model's 95 %% band, optional measured points (Fig. 4)",
     "g-estimate": "single G values, weighted mean and band from a measurement CSV (Fig. 5)",
+    "test-mass-force": "a test mass's force on its sensing axis over one turn, and its harmonics (--setup: a test mass)",
 }
 
 
@@ -110,9 +111,30 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
     g.add_argument("--interpolation", choices=["local", "global", "exact"], default="local", help="Gamma at each d0 (default: %(default)s)")
     g.add_argument("--gamma-su", type=relative_uncertainty, default=0.0014, metavar="F", help="relative SU of |Gamma| (default: %(default)s)")
     g.add_argument("--k", type=bounded(0.0, 100.0, "a coverage factor"), default=1.96, metavar="K", help="coverage factor of the band (default: %(default)s)")
+    t = add("test-mass-force", _needs_test_mass, "The force on a rigid test mass along its sensing "
+            "axis x over one turn of the rotor (its varying part), and its harmonics along x, y, z "
+            "with their error bars: a Newtonian calibrator's signal. --setup must be a test mass "
+            "(e.g. examples/setups/ligo-ncal.toml).")
+    t.set_defaults(run_test_mass=_runner("test-mass-force", _test_mass_force))
+    t.add_argument("--d0", type=float, required=True, metavar="M", help="distance, m")
+    t.add_argument("--config", metavar="NAME", help="configuration (default: all rotors CCW)")
+    t.add_argument("--max-harmonic", type=int, default=8, metavar="N", help="highest harmonic (default: %(default)s)")
 
 
 Computed = tuple[Any, dict[str, Any], dict[str, Any]]
+
+
+def _needs_test_mass(args: argparse.Namespace, setup: Setup, res: Resolution) -> Computed:
+    raise InvalidValueError("plot test-mass-force needs --setup FILE with [detector] kind = \"test-mass\" "
+                            "(e.g. examples/setups/ligo-ncal.toml)")
+
+
+def _test_mass_force(args: argparse.Namespace, setup: Any, res: Resolution) -> Computed:
+    from ..plots import test_mass_force_data
+
+    d = test_mass_force_data(setup, args.d0, args.config, max_harmonic=args.max_harmonic,
+                             resolution=res, threads=args.threads)
+    return d, {"d0": d.d0, "config": d.config, "unit": "N"}, {}
 
 
 def _needs_matplotlib(args: argparse.Namespace) -> None:

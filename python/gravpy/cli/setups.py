@@ -30,7 +30,13 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "writes it to a file; an existing file is replaced only with --force).",
     )
     p.add_argument("--dump", action="store_true", help="print the setup as a commented TOML template")
-    p.set_defaults(run=_run, out_formats=(".toml", ".json"))
+    p.set_defaults(run=_run, run_test_mass=_run_test_mass, out_formats=(".toml", ".json"))
+
+
+def _run_test_mass(args: argparse.Namespace, setup: Any, res: Resolution, progress: bool) -> dict[str, Any]:
+    from .test_mass import run_setup
+
+    return run_setup(args, setup, res, progress)
 
 
 def _properties(s: Setup) -> dict[str, Any]:

@@ -10,10 +10,13 @@ import json
 import math
 import sys
 from pathlib import Path
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
+
+if TYPE_CHECKING:
+    from .._engine.test_masses import TestMassSetup
 from .._gravpy import __version__
 from .files import PathLike, atomic_path, write_text
 from .._engine.arguments import checked
@@ -39,12 +42,12 @@ NETCDF_FORMATS = (".nc",)
 TABLE_KEYS = ("rows", "results", "measurements", "values")
 
 
-def provenance(setup: Setup, resolution: Resolution) -> dict[str, Any]:
+def provenance(setup: Union[Setup, "TestMassSetup"], resolution: Resolution) -> dict[str, Any]:
     """What produced a result: the gravpy version, the setup and the resolution.
 
     Parameters
     ----------
-    setup : Setup
+    setup : Setup or TestMassSetup
     resolution : Resolution
 
     Returns

@@ -9,12 +9,15 @@ import dataclasses
 import math
 import textwrap
 from pathlib import Path
-from typing import Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
 
 from .. import _gravpy
 from .._engine.arguments import checked
 from .._engine.schema import Field, Table, table, table_fields
 from .._engine.setups import Bar, Cylinder, Setup, paper_setup
+
+if TYPE_CHECKING:
+    from .._engine.test_masses import TestMassSetup
 from .._gravpy import __version__
 from .files import read_text
 from ..errors import OutOfRangeError, SetupFileError, with_context
@@ -23,9 +26,10 @@ __all__ = ["load_setup", "setup_template"]
 
 
 @checked
-def load_setup(path: Union[str, Path]) -> Setup:
+def load_setup(path: Union[str, Path]) -> Union[Setup, "TestMassSetup"]:
     """Read a TOML setup file (format: ``docs/setup-file.md``; a template:
-    ``gravpy setup --dump``).
+    ``gravpy setup --dump``): a beam's :class:`~gravpy.Setup`, or with ``[detector] kind =
+    "test-mass"`` a :class:`~gravpy.TestMassSetup`.
 
     Parameters
     ----------
@@ -34,14 +38,19 @@ def load_setup(path: Union[str, Path]) -> Setup:
 
     Returns
     -------
-    Setup
+    Setup or TestMassSetup
         The validated setup. A bad file raises ``ValueError`` naming the file, the key and,
         for syntax errors and unknown keys, the line.
     """
     p = Path(path)
     text = read_text(p, "setup file")
     try:
-        return Setup.from_toml(text)
+        data = _gravpy.parse_setup(text)
+        if data.get("detector", {}).get("kind") == "test-mass":
+            from .._engine.test_masses import TestMassSetup
+
+            return TestMassSetup.from_dict(data)
+        return Setup.from_dict(data)
     except ValueError as e:
         raise with_context(e, str(p), SetupFileError) from None
 

@@ -43,6 +43,7 @@ from .phasors import PhasorData, phasor_data, phasor_figure
 from .prediction import MeasuredPoint, PredictionData, prediction_data, prediction_figure
 from .spectrum import SpectrumData, spectrum_data, spectrum_figure
 from .style import OKABE_ITO, config_color, config_marker, save_figure
+from .test_mass_force import TestMassForceData, test_mass_force_data, test_mass_force_figure
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -59,6 +60,9 @@ __all__ = [
     "SpectrumData",
     "spectrum_data",
     "spectrum_figure",
+    "TestMassForceData",
+    "test_mass_force_data",
+    "test_mass_force_figure",
     "DistanceData",
     "distance_data",
     "distance_figure",
@@ -82,4 +86,5 @@ FIGURES: dict[str, tuple[Callable[..., Any], Callable[..., "Figure"]]] = {
     "phasors": (phasor_data, phasor_figure),
     "prediction": (prediction_data, prediction_figure),
     "g-estimate": (g_estimate_data, g_estimate_figure),
+    "test-mass-force": (test_mass_force_data, test_mass_force_figure),
 }

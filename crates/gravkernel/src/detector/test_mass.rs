@@ -152,10 +152,11 @@ impl TestMass {
     /// - cylinder: `length` on x; `width` on phi (y = R sin phi, |phi| <= phi_h); `height` on
     ///   t in [-1, 1] (z = R cos phi t); the volume element is R^2 cos^2 phi dx dphi dt;
     /// - cuboid: `length`, `width`, `height` on x, y, z;
-    /// - sphere: `length` on r, `width` on u = cos(theta), `height` on the azimuth; the
-    ///   element is r^2 dr du dazimuth.
+    /// - sphere: `length` on r, `width` on u = cos(theta), and as many equal steps in azimuth
+    ///   as `height` has points (the periodic trapezoid); the element is r^2 dr du dazimuth.
     ///
-    /// Every point set is symmetric under x -> -x, y -> -y and z -> -z, bit for bit.
+    /// The cylinder's and cuboid's point sets are symmetric under x -> -x, y -> -y and
+    /// z -> -z, bit for bit; the sphere's up to rounding of its azimuths.
     pub fn volume_points(&self, rule: &DetectorRule) -> Vec<([f64; 3], f64)> {
         let mut out =
             Vec::with_capacity(rule.length.points() * rule.width.points() * rule.height.points());
@@ -200,14 +201,17 @@ impl TestMass {
             TestMassShape::Sphere { radius } => {
                 let (rs, wr) = rule.length.nodes_on(0.0, radius);
                 let (us, wu) = rule.width.nodes_symmetric(1.0);
-                let (azs, wa) = rule.height.nodes_symmetric(std::f64::consts::PI);
+                // The azimuth is periodic: equal steps (the trapezoid) converge geometrically
+                // where Gauss-Legendre's end points would waste its order.
+                let steps = rule.height.points();
+                let step = 2.0 * std::f64::consts::PI / steps as f64;
                 for (r, wri) in rs.iter().zip(&wr) {
                     for (u, wui) in us.iter().zip(&wu) {
                         let sin_theta = (1.0 - u * u).max(0.0).sqrt();
-                        for (a, wai) in azs.iter().zip(&wa) {
-                            let (s, c) = a.sin_cos();
+                        for j in 0..steps {
+                            let (s, c) = (step * (j as f64 + 0.5)).sin_cos();
                             let p = [r * sin_theta * c, r * sin_theta * s, r * u];
-                            out.push((p, wri * wui * wai * r * r));
+                            out.push((p, wri * wui * step * r * r));
                         }
                     }
                 }

@@ -172,17 +172,18 @@ impl Resolution {
         }
     }
 
-    /// The default for a rigid test mass (docs/design.md#rigid-test-masses): 8 Gauss-Legendre
-    /// points along each of the test mass's own coordinates (512 nodes), rotor parts at
-    /// 4 radial x 16 azimuthal x 4 height points, and 32 angles. Its error bar shows where
-    /// a setup needs more (a rotor close to the test mass).
+    /// The default for a rigid test mass (docs/design.md#rigid-test-masses): 10 Gauss-Legendre
+    /// points along each of the test mass's own coordinates (1000 nodes), rotor parts at
+    /// 4 radial x 16 azimuthal x 4 height points, and 32 angles: the LIGO calibrator's 2f and
+    /// 3f forces to about 1e-9, with an error bar that shows it. The bar shows where a setup
+    /// needs more (a rotor close to the test mass).
     pub const fn test_mass() -> Self {
         Self {
             bar: Self::converged().bar,
             detector: DetectorRule {
-                length: AxisRule::new(1, 8),
-                width: AxisRule::new(1, 8),
-                height: AxisRule::new(1, 8),
+                length: AxisRule::new(1, 10),
+                width: AxisRule::new(1, 10),
+                height: AxisRule::new(1, 10),
             },
             model: DetectorModel::Volume,
             angles: 32,

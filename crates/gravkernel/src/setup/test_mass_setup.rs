@@ -95,7 +95,8 @@ impl TestMassSetup {
     /// Smallest d0 at which rotor `k` clears the test mass over its whole turn, m: its swept
     /// cylinder (swept radius, z extent) must stay out of the test mass's bounding box, whose
     /// footprint in the horizontal plane is the test mass's own for a cylinder on its axis
-    /// and for a cuboid. A rotor above or below the box never touches it (-inf).
+    /// and for a cuboid. A rotor above or below the box never touches it (-inf). This is the
+    /// bound for a rotor on the +y side; [`TestMassSetup::check_distance`] checks either side.
     pub fn min_distance(&self, k: usize) -> f64 {
         let b = &self.bodies[k];
         let [ex, ey, ez] = self.test_mass.half_extents();
@@ -111,19 +112,34 @@ impl TestMassSetup {
         ey + (swept * swept - dx * dx).sqrt() - b.y
     }
 
+    /// Gap between rotor `k`'s swept cylinder and the test mass's bounding box at `d0`, m
+    /// (negative: they overlap; infinite: the rotor passes above or below the box).
+    pub fn clearance(&self, k: usize, d0: f64) -> f64 {
+        let b = &self.bodies[k];
+        let [ex, ey, ez] = self.test_mass.half_extents();
+        let (lo, hi) = b.z_extent();
+        if b.z + lo > ez || b.z + hi < -ez {
+            return f64::INFINITY;
+        }
+        let [cx, cy, _] = self.centre(k, d0);
+        let dx = (cx.abs() - ex).max(0.0);
+        let dy = (cy.abs() - ey).max(0.0);
+        dx.hypot(dy) - b.swept_radius()
+    }
+
     /// Refuses a distance that is not finite and > 0, or at which a rotor would touch the
-    /// test mass in any part of its turn.
+    /// test mass in any part of its turn (on either side of it).
     pub fn check_distance(&self, d0: f64) -> Result<()> {
         check_positive("d0", d0, "m")?;
         for k in 0..self.bodies.len() {
-            let min_d0 = self.min_distance(k);
-            if d0 <= min_d0 {
+            let clearance = self.clearance(k, d0);
+            if clearance.is_nan() || clearance <= 0.0 {
                 return Err(Error::Collision {
                     body: self.rotor_label(k),
                     other: "the test mass".into(),
                     d0,
-                    clearance: d0 - min_d0,
-                    min_d0,
+                    clearance,
+                    min_d0: self.min_distance(k).max(0.0),
                 });
             }
         }
