@@ -81,7 +81,8 @@
 //! | [`error`], [`limits`] | | the error type; the caps and the cost budget | - |
 //! | `parallel` ([`with_threads`]), [`cancel`] | `pools`, `iter` | thread pools, or the calling thread without the `parallel` feature; cancellation (Ctrl-C) | limits |
 //!
-//! Only `kernel/x86.rs` may hold `unsafe` code (the SIMD loops); the crate denies it elsewhere.
+//! Only the SIMD loops (`kernel/x86.rs`, `kernel/x86_yukawa.rs`, `kernel/x86_field.rs`) may
+//! hold `unsafe` code; the crate denies it elsewhere.
 //! The flat names re-exported here ([`Engine`], [`Setup`], [`Resolution`], ...) are the API;
 //! the folders say where each lives.
 //!
@@ -125,9 +126,9 @@ pub mod setup;
 pub mod low_level {
     pub use crate::kernel::{
         exp_neg, exp_neg_with, field_over_g, field_over_g_yukawa, generalised_magnitudes,
-        generalised_sums, modal_sum, modal_sum_reference, modal_sum_under, modal_sum_with,
-        modal_sum_yukawa, modal_sum_yukawa_reference, modal_sum_yukawa_with, KernelPath,
-        PackedNodes, YukawaLaw, EXP_UNDERFLOW, EXP_ZERO, LANES,
+        generalised_sums, generalised_sums_with, modal_sum, modal_sum_reference, modal_sum_under,
+        modal_sum_with, modal_sum_yukawa, modal_sum_yukawa_reference, modal_sum_yukawa_with,
+        KernelPath, PackedNodes, YukawaLaw, EXP_UNDERFLOW, EXP_ZERO, LANES,
     };
     #[cfg(feature = "parallel")]
     pub use crate::parallel::{

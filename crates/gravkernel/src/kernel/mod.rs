@@ -35,6 +35,8 @@ mod portable;
 #[cfg(target_arch = "x86_64")]
 mod x86;
 #[cfg(target_arch = "x86_64")]
+mod x86_field;
+#[cfg(target_arch = "x86_64")]
 mod x86_yukawa;
 mod yukawa;
 
@@ -43,7 +45,7 @@ pub use dispatch::{
     modal_sum_yukawa_with, KernelPath,
 };
 pub use exp::{exp_neg, EXP_UNDERFLOW, EXP_ZERO};
-pub use generalised::{generalised_magnitudes, generalised_sums};
+pub use generalised::{generalised_magnitudes, generalised_sums, generalised_sums_with};
 pub use packed::{PackedNodes, LANES};
 pub use portable::{field_and_nearest_over_g, field_over_g, modal_sum_reference, term_magnitudes};
 pub use yukawa::{

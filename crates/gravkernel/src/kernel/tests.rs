@@ -102,3 +102,51 @@ fn term_magnitudes_bound_the_sum_and_match_a_single_term() {
     assert!((t.abs_sum - exact.abs()).abs() <= 1e-15 * exact.abs());
     assert!((t.peak_partial - exact.abs()).abs() <= 1e-15 * exact.abs());
 }
+
+#[test]
+fn every_generalised_path_matches_the_plain_projection() {
+    // A test mass's six coordinates on 27 nodes (a partial last block) against an irregular
+    // cloud: each path's six sums equal the plain loop of field_over_g to 1e-14 of the
+    // terms' magnitudes, and the portable path is the same loop bit for bit per node block.
+    use crate::detector::{GeneralisedNodes, RIGID_COORDINATES};
+    let mut nodes = GeneralisedNodes::with_coordinates(&RIGID_COORDINATES);
+    for i in 0..27 {
+        let t = i as f64;
+        let r = [
+            0.1 * (t * 0.37).sin(),
+            0.08 * (t * 0.91).cos(),
+            0.05 * (t * 1.3).sin(),
+        ];
+        let m = 1.0 + 0.1 * t;
+        nodes.push(
+            r,
+            &[
+                [m, 0.0, 0.0],
+                [0.0, m, 0.0],
+                [0.0, 0.0, m],
+                [0.0, -m * r[2], m * r[1]],
+                [m * r[2], 0.0, -m * r[0]],
+                [-m * r[1], m * r[0], 0.0],
+            ],
+        );
+    }
+    let sources = PointCloud {
+        x: (0..37).map(|e| 0.5 + 0.01 * e as f64).collect(),
+        y: (0..37)
+            .map(|e| 0.3 - 0.02 * (e as f64 * 0.7).sin())
+            .collect(),
+        z: (0..37).map(|e| 0.05 * (e as f64 * 1.1).cos()).collect(),
+        m: (0..37).map(|e| 0.2 + 0.01 * e as f64).collect(),
+    };
+    let plain = nodes.project(|x, y, z| field_over_g([x, y, z], &sources));
+    let scale = generalised_magnitudes(&nodes, &sources);
+    for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+        let fast = generalised_sums_with(path, &nodes, &sources, None);
+        for ((f, p), s) in fast.iter().zip(&plain).zip(&scale) {
+            assert!(
+                (f - p).abs() <= 1e-14 * s,
+                "{path:?}: {f} vs {p} (scale {s})"
+            );
+        }
+    }
+}
