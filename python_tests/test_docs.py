@@ -81,8 +81,28 @@ def _general_setup() -> gravpy.Setup:
                          yukawa=gravpy.Yukawa(alpha=0.5, range=0.1))
 
 
+_TEST_MASS_TABLES = ('[detector] kind = "test-mass"', '[[bodies]] kind = "sector"', '[[bodies]] kind = "parts"')
+
+
+def _test_mass_setup(key: str) -> dict[str, Any]:
+    """A test-mass setup dict with a sector and a rotor of parts: every test-mass table; the
+    test mass a cuboid where ``key`` is one of a cuboid's own, else a cylinder with flats."""
+    if key in ("width", "height"):
+        tm = gravpy.TestMass("cuboid", 5.0, length=0.1, width=0.1, height=0.1)
+    else:
+        tm = gravpy.TestMass("cylinder", 5.0, radius=0.1, length=0.1, flat_width=0.05)
+    sector = gravpy.Sector(radius=0.1, opening_angle_deg=45.0, height=0.02, density=2800.0, x=1.0,
+                           inner_radius=0.02)
+    rotor = gravpy.Rotor(parts=(gravpy.Cylinder(radius=0.01, height=0.02, density=19000.0, x=0.05),), x=-1.0)
+    return gravpy.TestMassSetup(tm, (sector, rotor)).to_dict()
+
+
 def _slot(d: dict[str, Any], header: str) -> tuple[dict[str, Any], str]:
     """The dict of one table of the setup dict ``d``, and how validation names it."""
+    if header in _TEST_MASS_TABLES:
+        return {_TEST_MASS_TABLES[0]: (d["detector"], "detector."),
+                _TEST_MASS_TABLES[1]: (d["bodies"][0], "bodies[0]."),
+                _TEST_MASS_TABLES[2]: (d["bodies"][1], "bodies[1].")}[header]
     return {
         "": (d, ""),
         "[detector]": (d["detector"], "detector."),
@@ -103,7 +123,8 @@ def test_schema_ranges_are_what_validation_checks() -> None:
             bounds = [b.split() for b in f.allowed.removeprefix("each ").split(", ")
                       if b.split()[:1] in ([">"], [">="], ["<"], ["<="])]
             for op, number in bounds:
-                d = copy.deepcopy(_general_setup().to_dict())
+                d = (_test_mass_setup(f.name) if table.header in _TEST_MASS_TABLES
+                     else copy.deepcopy(_general_setup().to_dict()))
                 part, prefix = _slot(d, table.header)
                 if f.name in ("bending_stiffness", "youngs_modulus"):  # give only the one
                     part.pop("bending_stiffness", None)
@@ -125,7 +146,8 @@ def test_schema_defaults_are_the_dataclass_defaults() -> None:
                       if table.header.startswith(v["x-table"]) and (v["x-table"] or not table.header)]
         properties = definition[0]["properties"]
         for f, default in schema.table_fields(table):
-            if "default" in properties[f.name]:
+            # A [detector] without `kind` is a beam: the schema's default, no dataclass field.
+            if "default" in properties[f.name] and f.name != "kind":
                 assert properties[f.name]["default"] == default, (table.header, f.name)
 
 
@@ -133,7 +155,7 @@ def test_setup_dump_round_trips(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert main(["setup", "--dump"]) == 0
     text = capsys.readouterr().out
     assert text.startswith("# The paper's setup")
-    assert "# m; size along x, the beam axis (required)" in text
+    assert "# m; size along x, the beam's or the test mass's axis (required)" in text
     assert "# youngs_modulus = 1.07" in text  # the alternative, commented out
     assert gravpy.Setup.from_toml(text) == gravpy.paper_setup()
     out = tmp_path / "mine.toml"

@@ -70,6 +70,17 @@ def setup_file_reference() -> str:
         "collide with each other (their swept volumes may not overlap), and a distance d0 is "
         "refused when a rotor would hit the detector during a turn.",
         "",
+        "**A rigid test mass** (a Newtonian calibrator's mirror, docs/design.md#rigid-test-masses) "
+        "takes the same file with `[detector] kind = \"test-mass\"` (its keys below) and its rotors "
+        "as `[[bodies]]`: cylinders, annular sectors (`kind = \"sector\"`), point masses, or "
+        "rotors of several parts (`kind = \"parts\"` with `[[bodies.parts]]` tables). The test "
+        "mass is centred at the origin with its axis along x; a rotor's axis stands at "
+        "(x, d0 + y, z). `[[bars]]` and `misalignment_deg` apply to a beam only. "
+        "`gravpy.load_setup` returns a `gravpy.TestMassSetup` for such a file; "
+        "`examples/setups/ligo-ncal.toml`, `ligo-ncal-holder.toml` and `virgo-ncal.toml` are "
+        "the LIGO and Virgo calibrators with their sources. The commands `force`, `spectrum`, "
+        "`setup` and `plot test-mass-force` take one.",
+        "",
     ]
     for table in TABLES:
         title = table.header or "Top level"

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
-from .setups import Bar, Cylinder, Detector, Hole, PointBody, Setup, Yukawa
+from .setups import Bar, Cylinder, Detector, Hole, PointBody, Rotor, Sector, Setup, Yukawa
 
 __all__ = ["Field", "Table", "TABLES", "SCHEMA", "table", "table_fields"]
 
@@ -123,10 +123,13 @@ def _is_table(prop: dict[str, Any]) -> bool:
 
 
 def _build(
-    definition: dict[str, Any], cls: Optional[type], kind: Optional[str] = None
+    definition: dict[str, Any], cls: Optional[type], kind: Optional[str] = None,
+    default_kind: Optional[str] = None,
 ) -> Table:
     """The table of one schema definition, keys in the dataclass's order; for ``[[bodies]]``
-    the keys of one ``kind`` (``kind`` first)."""
+    and ``[detector]`` the keys of one ``kind`` (``kind`` first). ``default_kind`` is the
+    kind a table without a ``kind`` key has (a ``[detector]`` is a beam): its header and
+    keys are the plain table's, its required keys that kind's."""
     properties: dict[str, Any] = definition["properties"]
     required = set(definition.get("required", ()))
     header = definition["x-table"]
@@ -136,13 +139,16 @@ def _build(
         header = f'{header} kind = "{kind}"'
         summary = definition["x-kind-summaries"][kind]
         names = ["kind", *names]
+    elif default_kind is not None:
+        summary = definition["x-kind-summaries"][default_kind]
     else:
         # The top level documents its own keys; the tables have theirs.
         names = [n for n in names if not (cls is None and _is_table(properties[n]))]
     fields = []
     for name in names:
         prop = properties[name]
-        needed = name in required or (kind is not None and kind in prop.get("x-required-for", ()))
+        own = kind if kind is not None else default_kind
+        needed = name in required or (own is not None and own in prop.get("x-required-for", ()))
         allowed = f'"{kind}"' if name == "kind" else _allowed(prop)
         fields.append(Field(name, prop["x-unit"], prop["description"], needed, allowed))
     return Table(header, cls, summary, tuple(fields))
@@ -156,18 +162,26 @@ def _tables() -> tuple[Table, ...]:
     yukawa_ref = _ref(SCHEMA["properties"]["yukawa"])
     assert yukawa_ref is not None
     yukawa = _definition(yukawa_ref)
+    from .test_masses import TestMass
+
+    # The first seven in their historical order (callers index them); the test mass and the
+    # calibrators' rotors after.
     return (
         _build(SCHEMA, None),
-        _build(detector, Detector),
+        _build(detector, Detector, default_kind="beam"),
         _build(bar, Bar),
         _build(body, Cylinder, "cylinder"),
         _build(hole, Hole),
         _build(body, PointBody, "points"),
         _build(yukawa, Yukawa),
+        _build(detector, TestMass, "test-mass"),
+        _build(body, Sector, "sector"),
+        _build(body, Rotor, "parts"),
     )
 
 
-#: The tables of a setup file, in the order of a file (the holes after their cylinder).
+#: The tables of a setup file: a beam's in the order of a file (the holes after their
+#: cylinder), then a test mass's ``[detector]``, the sector and the rotor of parts.
 TABLES: tuple[Table, ...] = _tables()
 
 

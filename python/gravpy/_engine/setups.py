@@ -224,7 +224,7 @@ class Sector:
     opening_angle_deg: float
     height: float
     density: float
-    x: float = 0.0
+    x: float
     y: float = 0.0
     z: float = 0.0
     phase_offset_deg: float = 0.0

@@ -72,6 +72,25 @@ def _value(v: Any) -> str:
     return repr(x)
 
 
+def _body_lines(body: Any, prefix: str = "bodies") -> list[str]:
+    """The lines of a points, sector or parts body (a part's tables are ``[[bodies.parts]]``)."""
+    d = body.to_dict()
+    if d["kind"] == "parts":
+        out = _lines(table('[[bodies]] kind = "parts"'), d, skip=("parts",))
+        for part in body.parts:
+            out += [f"[[{prefix}.parts]]"]
+            if isinstance(part, Cylinder):
+                values = {k: v for k, v in part.to_dict().items() if k != "holes"}
+                out += _lines(table('[[bodies]] kind = "cylinder"'), values, skip=("holes",))
+                for hole in part.holes:
+                    out += [f"[[{prefix}.parts.holes]]"]
+                    out += _lines(table("[[bodies.holes]]"), dataclasses.asdict(hole))
+            else:
+                out += _body_lines(part, f"{prefix}.parts")
+        return out
+    return _lines(table(f'[[bodies]] kind = "{d["kind"]}"'), d)
+
+
 def _comment(f: Field, default: Any) -> str:
     unit = "" if f.unit == "-" else f"{f.unit}; "
     if f.required:
@@ -175,7 +194,7 @@ def setup_template(setup: Optional[Setup] = None, *, title: Optional[str] = None
                 out += ["[[bodies.holes]]"]
                 out += _lines(table("[[bodies.holes]]"), dataclasses.asdict(hole))
         else:
-            out += _lines(table('[[bodies]] kind = "points"'), body.to_dict())
+            out += _body_lines(body)
     if not s.bodies:
         out += [
             "",

@@ -22,7 +22,7 @@ impl Sector {
     /// Checks the sector; errors name `<name>.<field>`.
     pub fn validate_as(&self, name: &str) -> Result<()> {
         let f = |field: &str| format!("{name}.{field}");
-        check_positive(&f("outer_radius"), self.outer_radius, "m")?;
+        check_positive(&f("radius"), self.outer_radius, "m")?;
         check_positive(&f("height"), self.height, "m")?;
         check_positive(&f("density"), self.density, "kg/m^3")?;
         if !(self.inner_radius.is_finite()
@@ -32,10 +32,7 @@ impl Sector {
             return Err(Error::OutOfRange {
                 field: f("inner_radius"),
                 value: self.inner_radius,
-                allowed: format!(
-                    "finite, >= 0 and below outer_radius = {} m",
-                    self.outer_radius
-                ),
+                allowed: format!("finite, >= 0 and below the radius {} m", self.outer_radius),
             });
         }
         let full = 2.0 * std::f64::consts::PI;
