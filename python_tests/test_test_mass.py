@@ -247,3 +247,29 @@ def test_setup_describes_a_test_mass() -> None:
     assert props["mass"] == 39.68 and props["configurations"] == ["CCW", "CW"]
     # A round cylinder has I_xx = M R^2 / 2; flats take material from the rim, so less.
     assert props["moments_of_inertia"][0] < 0.5 * 39.68 * 0.17011**2
+
+
+def test_the_geometry_uncertainty_by_qmc_and_linear_agree_and_follow_the_distance_law() -> None:
+    from gravpy.analysis.test_mass_uncertainty import test_mass_inputs, test_mass_uncertainty
+
+    s = _ligo()
+    linear = test_mass_uncertainty(s, LIGO_D0, configs=["CCW"], method="linear")
+    qmc = test_mass_uncertainty(s, LIGO_D0, configs=["CCW"], samples=64)
+    np.testing.assert_allclose(qmc.force_rel_su[0, :, 0, 0], linear.force_rel_su[0, :, 0, 0], rtol=0.1)
+    # The distance dominates: |F(2f)| falls as rho^-4, |F(3f)| as rho^-5 at leading order, so
+    # 1 mm in 1180.2 mm is 4 and 5 parts in 1180.2 (up to the (r/rho)^2 corrections).
+    distance = [i.name for i in test_mass_inputs(s)].index("bodies[0].distance")
+    share = linear.force_shares[distance, 0, :, 0, 0]
+    assert np.all(share > 0.9), share
+    np.testing.assert_allclose(linear.force_rel_su[0, :, 0, 0] * np.sqrt(share),
+                               [4e-3 / 1.1802, 5e-3 / 1.1802], rtol=0.05)
+
+
+def test_uncertainty_on_a_test_mass_from_the_command_line() -> None:
+    p = _cli("uncertainty", "--setup", str(LIGO), "--d0", str(LIGO_D0), "--method", "linear", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["method"] == "linear" and len(out["rows"]) == 4  # CCW, CW x 2f, 3f
+    assert all(r["dominant_x"] == "bodies[0].distance" for r in out["rows"])
+    missing = _cli("uncertainty", "--setup", str(LIGO))
+    assert missing.returncode == 2 and "--d0" in missing.stderr and missing.stderr.count("\n") == 1

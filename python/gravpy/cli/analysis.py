@@ -42,7 +42,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "propagates the same inputs to first order (GUM): sensitivity coefficients by central "
         "differences, 2 model runs per input, and prints the per-input contribution table.",
     )
-    u.set_defaults(run=_run_uncertainty, check_dependencies=_needs_dask,
+    u.set_defaults(run=_run_uncertainty, run_test_mass=_run_uncertainty_test_mass, check_dependencies=_needs_dask,
                    out_formats=RESULT_FORMATS + NETCDF_FORMATS)
     u.add_argument("--method", choices=["qmc", "linear"], default="qmc",
                    help="qmc: Sobol quasi-Monte Carlo; linear: first-order GUM propagation (default: %(default)s)")
@@ -130,6 +130,12 @@ def _open_executor(args: argparse.Namespace, stack: ExitStack) -> ExecutorLike:
         client: Any = stack.enter_context(distributed.Client(args.scheduler))
         return client
     return None
+
+
+def _run_uncertainty_test_mass(args: argparse.Namespace, setup: Any, res: Resolution, progress: bool) -> dict[str, Any]:
+    from .test_mass import run_uncertainty
+
+    return run_uncertainty(args, setup, res, progress)
 
 
 def _run_uncertainty(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:

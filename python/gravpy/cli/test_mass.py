@@ -14,7 +14,7 @@ from .._engine.resolution import AxisRule, Resolution
 from .._engine.test_masses import TestMassResult, TestMassSetup
 from ..errors import InvalidValueError, OutOfRangeError
 
-__all__ = ["test_mass_resolution", "run_force", "run_spectrum", "run_setup", "AXES"]
+__all__ = ["test_mass_resolution", "run_force", "run_spectrum", "run_setup", "run_uncertainty", "AXES"]
 
 #: The sensing axis first: x is the test mass's axis (a mirror's optical axis).
 AXES = ("x", "y", "z")
@@ -156,4 +156,35 @@ def run_setup(args: argparse.Namespace, setup: TestMassSetup, res: Resolution, p
             clear = "clear at any d0" if d == 0 else f"smallest clear d0 = {d:.6g} m"
             print(f"rotor {k + 1} (bodies[{k}]): {clear}")
         print("configurations: " + ", ".join(out["properties"]["configurations"]))
+    return out
+
+
+def run_uncertainty(args: argparse.Namespace, setup: TestMassSetup, res: Resolution, progress: bool) -> dict[str, Any]:
+    """``gravpy uncertainty`` on a test mass: the relative SU of each force amplitude and the
+    SU of its phase from the geometry's inputs (:func:`gravpy.analysis.test_mass_uncertainty.
+    test_mass_inputs`), by QMC (``--samples``) or ``--method linear``."""
+    from ..analysis.test_mass_uncertainty import test_mass_qmc_resolution, test_mass_uncertainty
+
+    if not args.d0:
+        raise InvalidValueError(f"--d0 is missing: a test-mass setup ({args.setup}) has no default distance")
+    resolution = test_mass_qmc_resolution() if args.qmc_resolution == "coarse" else res
+    result = test_mass_uncertainty(setup, args.d0, configs=args.config, harmonics=args.harmonic or [2, 3],
+                                   method=args.method, samples=args.samples, seed=args.seed,
+                                   resolution=resolution, threads=args.threads)
+    rows = result.records()
+    out: dict[str, Any] = {
+        "method": result.method, "samples": result.samples, "seed": args.seed,
+        "inputs": [{"name": i.name, "standard_uncertainty": i.standard_uncertainty, "group": i.group}
+                   for i in result.inputs],
+        "rows": rows, "qmc_resolution": resolution.to_dict(),
+    }
+    if not args.json:
+        what = f"Sobol QMC, {result.samples} samples (seed {args.seed})" if result.method == "qmc" \
+            else f"linear propagation, {result.samples} sweeps"
+        print(f"{what}, {len(result.inputs)} inputs; relative SU of |F| along x, y, z (%)")
+        for r in rows:
+            su = " ".join(f"{100 * v:8.4f}" for v in r["force_rel_su"])
+            print(f"{r['config']:<5} {r['harmonic']:>2} d0 = {r['d0']:.6g} m  |F_x| = {r['force_amplitude'][0]:.5e} N  "
+                  f"SU {su}  phase SU x {r['force_phase_su_deg'][0]:.4f} deg; dominant {r['dominant_x']} "
+                  f"({100 * r['dominant_x_share']:.0f} %)")
     return out
