@@ -11,6 +11,9 @@ use std::arch::x86_64::*;
 
 /// Field sums (x, y, z) of one block of nodes: sum_e m_e d / |d|^3, d = r_e - r_n.
 pub(super) type BlockField = [[f64; LANES]; 3];
+// One vector of nodes per block: two vectors per source (two independent chains) ran at half
+// the speed in `cargo bench --bench test_mass`, their 12 accumulators and node vectors with
+// the series' constants and temporaries spilling the 32 registers.
 
 /// Proof that this CPU runs the AVX-512F loop: only [`Avx512Field::detect`] makes one.
 #[derive(Debug, Clone, Copy)]
