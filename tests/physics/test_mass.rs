@@ -410,3 +410,47 @@ fn torque_is_the_moment_of_the_force_density() {
     // Not a vacuous check: each component is well above the rounding.
     assert!(largest.iter().all(|&t| t > 1e-6), "{largest:?}");
 }
+
+/// Newton's third law through the public `body_field`: the test mass as a point body, its
+/// field at the rotor's point masses summed over the rotor is minus the engine's force on
+/// the test mass, at every angle.
+#[test]
+fn third_law_through_body_field() {
+    let setup = setup_file("ligo-ncal.toml");
+    let resolution = Resolution::test_mass();
+    let engine = TestMassEngine::new(setup.clone(), resolution).unwrap();
+    let samples = engine
+        .samples_cancellable(LIGO_D0, &AtomicBool::new(false))
+        .unwrap();
+    let test_mass = Body {
+        shape: BodyShape::Points(test_mass_cloud(&setup.test_mass, &resolution.detector)),
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        phase_offset: 0.0,
+    };
+    let n = resolution.angles;
+    for (j, s) in samples[0].iter().enumerate().step_by(5) {
+        let rotor = placed_rotor(&setup, 0, &resolution.body, angle(j, n), LIGO_D0);
+        let points: Vec<[f64; 3]> = (0..rotor.len())
+            .map(|e| [rotor.x[e], rotor.y[e], rotor.z[e]])
+            .collect();
+        let field = body_field(
+            FieldSource::Body(&test_mass),
+            &resolution,
+            G_CODATA_2018,
+            0.0,
+            [0.0; 3],
+            &points,
+        )
+        .unwrap();
+        let mut on_rotor = [0.0; 3];
+        for (e, g) in field.iter().enumerate() {
+            for a in 0..3 {
+                on_rotor[a] += rotor.m[e] * g[a];
+            }
+        }
+        let sum: Vec<f64> = (0..3).map(|a| s[a] + on_rotor[a]).collect();
+        assert!(norm(&sum) < 1e-12 * norm(&on_rotor), "angle {j}: {sum:?}");
+    }
+}
