@@ -166,8 +166,9 @@ def write_gallery() -> None:
     lines = [
         "# Gallery",
         "",
-        "Every figure of the paper's theory, drawn by the installed gravpy while this site was",
-        "built (the paper's setup, the default resolution). Each comes from one command,",
+        "Every figure of the paper's theory, and a calibrator's test-mass force, drawn by the",
+        "installed gravpy while this site was built (the paper's setup, or the LIGO calibrator's,",
+        "at the default resolution). Each comes from one command,",
         "`gravpy plot NAME`, and one Python function returning a matplotlib `Figure`.",
         "",
     ]
@@ -180,11 +181,19 @@ def write_gallery() -> None:
     key_file = images / "drawn-by.txt"
     mode = os.environ.get("GRAVPY_DOCS_GALLERY", "auto")
     draw = mode == "1" or (mode != "0" and (not key_file.exists() or key_file.read_text() != key))
+    # The paper's figures draw its setup by default; a test mass's figure draws the LIGO
+    # calibrator shipped in examples/setups.
+    ligo = Path(__file__).resolve().parent.parent / "examples" / "setups" / "ligo-ncal.toml"
+    arguments: dict[str, tuple[dict[str, object], str]] = {
+        "test-mass-force": ({"setup": gravpy.load_setup(ligo), "d0": 0.933045713903854},
+                            " --setup examples/setups/ligo-ncal.toml --d0 0.933045713903854"),
+    }
     for name, (_, figure) in plots.FIGURES.items():
         start = time.perf_counter()
         path = images / f"{name}.png"
+        kwargs, cli = arguments.get(name, ({}, ""))
         if draw or not path.exists():
-            path = plots.save_figure(figure(), path, dpi=dpi)
+            path = plots.save_figure(figure(**kwargs), path, dpi=dpi)
         seconds = time.perf_counter() - start
         doc = (inspect.getdoc(figure) or "").split("\n\n", 1)[0].replace("\n", " ")
         lines += [
@@ -192,7 +201,7 @@ def write_gallery() -> None:
             "",
             doc,
             "",
-            f"`gravpy plot {name}` · `gravpy.plots.{figure.__name__}()`",
+            f"`gravpy plot {name}{cli}` · `gravpy.plots.{figure.__name__}()`",
             "",
             f"![{name}](gallery/{path.name})",
             "",

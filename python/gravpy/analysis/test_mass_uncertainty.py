@@ -114,7 +114,8 @@ def _part_mass_scale(part: dict[str, Any], delta: float) -> None:
     part["density"] *= (mass + delta) / mass
 
 
-def _perturbed(setup: dict[str, Any], d0: float, names: Sequence[str], deltas: Sequence[float]) -> tuple[dict[str, Any], float]:
+def _perturbed(setup: dict[str, Any], d0: float, names: Sequence[str],
+               deltas: Union[Sequence[float], FloatArray]) -> tuple[dict[str, Any], float]:
     s = copy.deepcopy(setup)
     for name, delta in zip(names, deltas):
         if delta == 0.0:
@@ -258,7 +259,7 @@ def test_mass_uncertainty(
     su = np.array([i.standard_uncertainty for i in inp])
     labels = [i.name for i in inp]
 
-    def run(deltas: Sequence[float]) -> tuple[ComplexArray, ComplexArray]:
+    def run(deltas: Union[Sequence[float], FloatArray]) -> tuple[ComplexArray, ComplexArray]:
         forces, torques = [], []
         for d in distances:
             spec, moved = _perturbed(base, d, labels, deltas)
@@ -273,16 +274,16 @@ def test_mass_uncertainty(
         df = np.zeros((len(inp),) + f0.shape)
         dt = np.zeros_like(df)
         dphase = np.zeros_like(df)
-        for i, s in enumerate(su):
-            if s == 0:
+        for k, size in enumerate(su):
+            if size == 0:
                 continue
             step = np.zeros(len(inp))
-            step[i] = s
+            step[k] = size
             fp, tp = run(step)
             fm, tm = run(-step)
-            df[i] = (np.abs(fp) - np.abs(fm)) / 2
-            dt[i] = (np.abs(tp) - np.abs(tm)) / 2
-            dphase[i] = np.degrees(np.angle(fp / fm)) / 2
+            df[k] = (np.abs(fp) - np.abs(fm)) / 2
+            dt[k] = (np.abs(tp) - np.abs(tm)) / 2
+            dphase[k] = np.degrees(np.angle(fp / fm)) / 2
         var = (df**2).sum(axis=0)
         shares = np.where(var > 0, df**2 / np.where(var > 0, var, 1.0), 0.0)
         return TestMassUncertaintyResult(
