@@ -69,3 +69,29 @@ def test_a_range_just_above_the_shortest_runs_with_its_error_bar() -> None:
     setup = paper_setup().replace(yukawa=Yukawa(1.0, 1.2 * shortest))
     result = gravpy.sweep(setup, 0.3, harmonics=[2])
     assert result.gamma_error is not None and np.all(np.isfinite(result.gamma_error))
+
+
+def _cli(*args: str) -> "subprocess.CompletedProcess[str]":
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "gravpy", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_every_command_takes_yukawa_and_records_it() -> None:
+    import json
+
+    newton = json.loads(_cli("force", "--d0", "0.3", "--harmonic", "2", "--config", "CW-CCW", "--json").stdout)
+    p = _cli("force", "--d0", "0.3", "--harmonic", "2", "--config", "CW-CCW", "--yukawa", "0.5,1e6", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    ratio = out["results"][0]["gamma_abs"] / newton["results"][0]["gamma_abs"]
+    assert abs(ratio - 1.5) < 1e-6
+    # The provenance names the interaction.
+    assert out["meta"]["setup"]["yukawa"] == {"alpha": 0.5, "range": 1e6}
+
+
+@pytest.mark.parametrize("value", ["1,0", "1,-2", "nan,0.1", "1", "a,b", "1,2,3", "1,inf"])
+def test_a_bad_yukawa_option_is_one_line_and_exit_2(value: str) -> None:
+    p = _cli("force", "--d0", "0.3", "--yukawa", value)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "--yukawa" in p.stderr, p.stderr

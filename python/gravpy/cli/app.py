@@ -26,7 +26,7 @@ from .._optional import check
 from ..io.files import same_file_as
 from ..io.results import NETCDF_FORMATS, RESULT_FORMATS, json_safe, provenance, write_netcdf, write_results
 from .output import configure_streams, one_line, short_numbers
-from .values import non_empty
+from .values import non_empty, yukawa_term
 from .processes import (
     INTERRUPTED,
     INTERRUPTED_STATUS,
@@ -94,6 +94,11 @@ def _common_options() -> _Parser:
     res.add_argument("--detector-order", type=int, metavar="N", help="Gauss-Legendre points per detector cell")
     res.add_argument("--detector-cross", type=int, metavar="N", help="Gauss-Legendre points across the detector's width and height")
     res.add_argument("--angles", type=int, metavar="N", help="angle samples per turn (default: 64)")
+    common.add_argument(
+        "--yukawa", type=yukawa_term, metavar="ALPHA,RANGE",
+        help="add a Yukawa term to Newton's law, V = -G m1 m2 / r (1 + ALPHA e^(-r/RANGE)), RANGE in m "
+        "(replaces the setup's own [yukawa] table; default: the setup's, else pure Newton)",
+    )
     common.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
     common.add_argument("--no-progress", action="store_true", help="no progress bar")
     common.add_argument(
@@ -238,6 +243,12 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
         if check_dependencies is not None:
             check_dependencies(args)
         setup = _setup(args)
+        if getattr(args, "yukawa", None) is not None:
+            import dataclasses
+
+            from .._engine.setups import Yukawa
+
+            setup = dataclasses.replace(setup, yukawa=Yukawa(*args.yukawa))
         run = args.run
         if isinstance(setup, TestMassSetup):
             from .test_mass import test_mass_resolution

@@ -55,6 +55,25 @@ def relative_uncertainty(text: str) -> float:
     return value
 
 
+def yukawa_term(text: str) -> tuple[float, float]:
+    """``--yukawa ALPHA,RANGE``: a finite strength alpha (either sign) and a finite range > 0 m."""
+    parts = text.split(",")
+    try:
+        alpha, range_ = (float(p) for p in parts) if len(parts) == 2 else (math.nan, math.nan)
+    except ValueError:
+        alpha = range_ = math.nan
+    if len(parts) != 2 or not math.isfinite(alpha):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not allowed: it must be ALPHA,RANGE, two numbers such as 1e-3,0.05 "
+            "(alpha finite, either sign; range finite and > 0 m)")
+    if not (math.isfinite(range_) and range_ > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: RANGE must be finite and > 0 m")
+    return alpha, range_
+
+
+yukawa_term.__name__ = "ALPHA,RANGE"  # what argparse calls the type in its messages
+
+
 class AppendDistance(argparse.Action):
     """``action="append"`` for a repeatable ``--d0``: appends in place (argparse's own copies
     the list on every use, quadratic in the count) and refuses more than
