@@ -187,6 +187,7 @@ def write_gallery() -> None:
     arguments: dict[str, tuple[dict[str, object], str]] = {
         "test-mass-force": ({"setup": gravpy.load_setup(ligo), "d0": 0.933045713903854},
                             " --setup examples/setups/ligo-ncal.toml --d0 0.933045713903854"),
+        "yukawa": ({"ranges": [0.01, 0.0316, 0.1, 0.316, 1.0, 3.16, 10.0]}, " --ranges 0.01 10 7"),
     }
     for name, (_, figure) in plots.FIGURES.items():
         start = time.perf_counter()

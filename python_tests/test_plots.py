@@ -40,6 +40,7 @@ def fast_args(name: str, measurements: Path) -> list[str]:
         "phasors": [],
         "prediction": ["--samples", "4", "--measurements", str(measurements)],
         "g-estimate": ["--measurements", str(measurements)],
+        "yukawa": ["--ranges", "0.05", "0.2", "2"],
         "test-mass-force": ["--setup", str(Path(__file__).resolve().parents[1] / "examples" / "setups"
                                           / "ligo-ncal.toml"), "--d0", "0.933", "--max-harmonic", "4"],
     }[name]

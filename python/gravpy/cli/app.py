@@ -56,6 +56,7 @@ _COMMAND_MODULES: dict[str, tuple[str, ...]] = {
     "dynamics": ("jitter", "modes", "energy"),
     "plots": ("plot",),
     "setups": ("setup",),
+    "yukawa": ("yukawa-reach",),
 }
 
 

@@ -35,6 +35,7 @@ FIGURE_HELP = {
     "prediction": "detector velocity and phase vs d0 with the model's 95 %% band, optional measured points (Fig. 4)",
     "g-estimate": "single G values, weighted mean and band from a measurement CSV (Fig. 5)",
     "test-mass-force": "a test mass's force on its sensing axis over one turn, and its harmonics (--setup: a test mass)",
+    "yukawa": "the |alpha| of a Yukawa term the campaign excludes against its range, G free, with published limits from CSV",
 }
 
 
@@ -119,9 +120,31 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
     t.add_argument("--d0", type=float, required=True, metavar="M", help="distance, m")
     t.add_argument("--config", metavar="NAME", help="configuration (default: all rotors CCW)")
     t.add_argument("--max-harmonic", type=int, default=8, metavar="N", help="highest harmonic (default: %(default)s)")
+    yk = add("yukawa", _yukawa, "The |alpha| of a Yukawa term that the campaign excludes at each "
+             "range lambda, G fitted from the same data (gravpy yukawa-reach), with limit curves "
+             "from CSV files (columns range_m, alpha) beside it.")
+    yk.add_argument("--overlay", action="append", default=[], metavar="FILE", help="a CSV of a limit curve to draw beside (repeatable)")
+    yk.add_argument("--ranges", type=float, nargs=3, metavar=("MIN", "MAX", "COUNT"), help="lambda from MIN to MAX m, COUNT log-spaced (default: 1e-3 100 21)")
 
 
 Computed = tuple[Any, dict[str, Any], dict[str, Any]]
+
+
+def _yukawa(args: argparse.Namespace, setup: Setup, res: Resolution) -> Computed:
+    import math
+
+    from ..plots import yukawa_data
+
+    ranges = None
+    if args.ranges is not None:
+        low, high, count = args.ranges
+        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high and count == int(count) and 2 <= count <= 200):
+            raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
+                                  "(m) and COUNT an integer from 2 to 200")
+        ranges = list(np.logspace(math.log10(low), math.log10(high), int(count)))
+    d = yukawa_data(setup, overlay=args.overlay, ranges=ranges, resolution=res, threads=args.threads)
+    best_range, best_alpha = d.reach.best()
+    return d, {"best": {"range_m": best_range, "alpha": best_alpha}}, {}
 
 
 def _needs_test_mass(args: argparse.Namespace, setup: Setup, res: Resolution) -> Computed:

@@ -44,6 +44,7 @@ from .prediction import MeasuredPoint, PredictionData, prediction_data, predicti
 from .spectrum import SpectrumData, spectrum_data, spectrum_figure
 from .style import OKABE_ITO, config_color, config_marker, save_figure
 from .test_mass_force import TestMassForceData, test_mass_force_data, test_mass_force_figure
+from .yukawa import YukawaData, read_limit_csv, yukawa_data, yukawa_figure
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -60,6 +61,10 @@ __all__ = [
     "SpectrumData",
     "spectrum_data",
     "spectrum_figure",
+    "YukawaData",
+    "yukawa_data",
+    "yukawa_figure",
+    "read_limit_csv",
     "TestMassForceData",
     "test_mass_force_data",
     "test_mass_force_figure",
@@ -87,4 +92,5 @@ FIGURES: dict[str, tuple[Callable[..., Any], Callable[..., "Figure"]]] = {
     "prediction": (prediction_data, prediction_figure),
     "g-estimate": (g_estimate_data, g_estimate_figure),
     "test-mass-force": (test_mass_force_data, test_mass_force_figure),
+    "yukawa": (yukawa_data, yukawa_figure),
 }

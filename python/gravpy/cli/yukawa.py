@@ -1,0 +1,71 @@
+"""``gravpy yukawa-reach``: the |alpha| of a Yukawa term a campaign excludes at each range,
+G fitted from the same data (registered by :func:`gravpy.cli.build_parser`)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from .._engine.resolution import Resolution
+from .._engine.setups import Setup
+from ..errors import OutOfRangeError
+from .values import AppendDistance, bounded, relative_uncertainty
+
+__all__ = ["register"]
+
+
+def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
+    """Add the ``yukawa-reach`` command."""
+    y = subparsers.add_parser(
+        "yukawa-reach", parents=[common],
+        help="the |alpha| of a Yukawa term a campaign excludes at each range, G free",
+        description="For each range lambda (default 1 mm to 100 m), the smallest |alpha| of "
+        "V = -G m1 m2 / r (1 + alpha e^(-r/lambda)) that the campaign (the configurations and "
+        "distances measured, each with its relative uncertainty) excludes at coverage k, with "
+        "G fitted from the same data (docs/design.md#yukawa-reach). Default: the paper's "
+        "campaign, n = 2, 1.46 %% per measurement and 0.14 %% model uncertainty.",
+    )
+    y.set_defaults(run=_run, out_formats=(".json", ".csv"))
+    y.add_argument("--d0", type=float, action=AppendDistance, metavar="M", help="distance measured, m (repeatable; default: 0.300..0.420 in 10 mm steps)")
+    y.add_argument("--config", action="append", metavar="NAME", help="configuration measured (repeatable; default: every two-bar one)")
+    y.add_argument("--harmonic", type=int, default=2, metavar="N", help="harmonic measured (default: %(default)s)")
+    y.add_argument("--ranges", type=float, nargs=3, metavar=("MIN", "MAX", "COUNT"), help="lambda from MIN to MAX m, COUNT log-spaced values (default: 1e-3 100 21)")
+    y.add_argument("--measurement-su", type=relative_uncertainty, default=0.0146, metavar="F", help="relative SU of one measurement (default: %(default)s)")
+    y.add_argument("--model-su", type=relative_uncertainty, default=0.0014, metavar="F", help="relative SU of the model (default: %(default)s)")
+    y.add_argument("--repeats", type=int, default=1, metavar="N", help="measurements per configuration and distance (default: %(default)s)")
+    y.add_argument("--k", type=bounded(0.0, 100.0, "a coverage factor"), default=1.96, metavar="K", help="coverage factor (default: %(default)s, 95 %%)")
+
+
+def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
+    import numpy as np
+
+    from ..analysis.yukawa_reach import yukawa_reach
+
+    ranges = None
+    if args.ranges is not None:
+        low, high, count = args.ranges
+        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high and count == int(count) and 2 <= count <= 200):
+            raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
+                                  "(m) and COUNT an integer from 2 to 200")
+        ranges = np.logspace(math.log10(low), math.log10(high), int(count))
+    reach = yukawa_reach(setup, args.d0, configs=args.config, harmonic=args.harmonic, ranges=ranges,
+                         measurement_su=args.measurement_su, model_su=args.model_su, repeats=args.repeats,
+                         k=args.k, resolution=res, threads=args.threads)
+    best_range, best_alpha = reach.best()
+    rows = reach.records()
+    out: dict[str, Any] = {"rows": rows, "best": {"range_m": best_range, "alpha": best_alpha},
+           "k": reach.k, "configs": list(reach.configs), "d0": [float(x) for x in reach.d0],
+           "harmonic": reach.harmonic, "measurement_su": reach.measurement_su, "model_su": reach.model_su,
+           "repeats": reach.repeats}
+    if not args.json:
+        print(f"|alpha| excluded at k = {reach.k:g} with G free: {len(reach.configs)} configuration(s) x "
+              f"{len(reach.d0)} distance(s), n = {reach.harmonic}, {100 * reach.measurement_su:g} % per measurement, "
+              f"{100 * reach.model_su:g} % model")
+        print(f"{'lambda (m)':>12} {'|alpha|':>12}")
+        for r in rows:
+            shown = f"{r['alpha']:12.4g}" if r["alpha"] is not None else (
+                f"{'(numerics)':>12}" if r["limited_by"] else f"{'no reach':>12}")
+            print(f"{r['range_m']:12.4g} {shown}")
+        print(f"furthest reach: |alpha| = {best_alpha:.4g} at lambda = {best_range:.4g} m")
+    return out
