@@ -273,3 +273,22 @@ def test_uncertainty_on_a_test_mass_from_the_command_line() -> None:
     assert all(r["dominant_x"] == "bodies[0].distance" for r in out["rows"])
     missing = _cli("uncertainty", "--setup", str(LIGO))
     assert missing.returncode == 2 and "--d0" in missing.stderr and missing.stderr.count("\n") == 1
+
+
+def test_a_yukawa_term_on_a_test_mass_and_a_range_too_short_for_its_rules() -> None:
+    import dataclasses
+
+    s = _ligo()
+    newton = gravpy.sweep(s, LIGO_D0, configs="CCW", harmonics=[2], error_bar=False)
+    # A range far beyond the setup multiplies Newton by 1 + alpha.
+    long = gravpy.sweep(dataclasses.replace(s, yukawa=gravpy.Yukawa(0.3, 1e6)), LIGO_D0, configs="CCW",
+                        harmonics=[2], error_bar=False)
+    np.testing.assert_allclose(long.force, 1.3 * newton.force, rtol=1e-9)
+    with pytest.raises(ValueError, match="yukawa.range"):
+        gravpy.sweep(dataclasses.replace(s, yukawa=gravpy.Yukawa(0.3, 1e-4)), LIGO_D0, configs="CCW", harmonics=[2])
+    # A rotor of parts on a beam is held to its parts' rules too.
+    part = Cylinder(radius=0.02, height=0.02, density=19000.0, x=0.0)
+    beam = gravpy.Setup(gravpy.paper_setup().detector, bars=(), bodies=(Rotor(parts=(part,), x=0.5),),
+                        yukawa=gravpy.Yukawa(1.0, 1e-4))
+    with pytest.raises(ValueError, match="yukawa.range"):
+        gravpy.sweep(beam, 0.3, configs="CCW", harmonics=[2])

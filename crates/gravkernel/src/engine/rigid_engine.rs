@@ -82,6 +82,21 @@ impl TestMassEngine {
                 resolution.angles,
             )?;
         }
+        if let Some(yukawa) = setup.yukawa {
+            // As on a beam: a range below half the coarsest point spacing is sampled, not
+            // integrated (docs/design.md#yukawa-interaction).
+            let mut coarsest = (
+                crate::setup::yukawa::test_mass_spacing(&setup.test_mass, &resolution.detector),
+                "the test mass".to_string(),
+            );
+            for (k, body) in setup.bodies.iter().enumerate() {
+                let h = crate::setup::yukawa::body_rule_spacing(&body.shape, &resolution.body);
+                if h > coarsest.0 {
+                    coarsest = (h, setup.rotor_label(k));
+                }
+            }
+            crate::setup::yukawa::check_range_resolved(yukawa, coarsest.0, &coarsest.1)?;
+        }
         let clouds: Vec<PointCloud> = setup
             .bodies
             .iter()

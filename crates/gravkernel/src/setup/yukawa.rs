@@ -74,7 +74,49 @@ fn body_spacing(shape: &BodyShape, rule: &BodyRule) -> f64 {
         } => spacing(radius - inner_radius, &rule.radial)
             .max(std::f64::consts::TAU * radius / rule.azimuthal.max(1) as f64)
             .max(spacing(*height, &rule.height)),
-        _ => 0.0,
+        BodyShape::Sector {
+            inner_radius,
+            outer_radius,
+            opening,
+            height,
+            ..
+        } => {
+            // The sector's angular rule has at least as many points as the azimuthal steps'
+            // share of its opening (geometry/sector.rs).
+            let share = opening / std::f64::consts::TAU;
+            let across = (rule.azimuthal as f64 * share).ceil().max(1.0);
+            spacing(outer_radius - inner_radius, &rule.radial)
+                .max(opening * outer_radius / across)
+                .max(spacing(*height, &rule.height))
+        }
+        BodyShape::Parts(parts) => parts
+            .iter()
+            .map(|p| body_spacing(&p.shape, rule))
+            .fold(0.0, f64::max),
+        BodyShape::Points(_) => 0.0,
+    }
+}
+
+/// The coarsest point spacing of a test mass's rule, m: along each of its own coordinates.
+pub(crate) fn test_mass_spacing(
+    test_mass: &crate::detector::TestMass,
+    rule: &crate::numerics::DetectorRule,
+) -> f64 {
+    use crate::detector::TestMassShape;
+    match test_mass.shape {
+        TestMassShape::Cylinder { radius, length, .. } => spacing(length, &rule.length)
+            .max(std::f64::consts::PI * radius / rule.width.points().max(1) as f64)
+            .max(spacing(2.0 * radius, &rule.height)),
+        TestMassShape::Cuboid {
+            length,
+            width,
+            height,
+        } => spacing(length, &rule.length)
+            .max(spacing(width, &rule.width))
+            .max(spacing(height, &rule.height)),
+        TestMassShape::Sphere { radius } => spacing(radius, &rule.length)
+            .max(std::f64::consts::PI * radius / rule.width.points().max(1) as f64)
+            .max(std::f64::consts::TAU * radius / rule.height.points().max(1) as f64),
     }
 }
 
