@@ -60,7 +60,7 @@ MISUSES: list[tuple[str, Callable[[], Any], type[errors.GravpyError], str]] = [
                                                          resolution=FAST).index("CW-CW", 2),
      errors.InvalidValueError, "config = 'CW-CW' is not in this result"),
     ("setup of the wrong type", lambda: gravpy.sweep(0.3),  # type: ignore[arg-type]
-     errors.ArgumentTypeError, "setup = 0.3 is not allowed: it must be a Setup or None"),
+     errors.ArgumentTypeError, "setup = 0.3 is not allowed: it must be a Setup or a TestMassSetup or None"),
     ("a pair of the wrong length", lambda: gravpy.synthetic_campaign(2, d0_range=(0.3, 0.35, 0.4)),  # type: ignore[arg-type]
      errors.InvalidValueError, "d0_range = (0.3, 0.35, 0.4) is not allowed"),
     ("harmonic out of range", lambda: gravpy.sweep(d0=0.3, harmonics=[9], resolution=FAST),

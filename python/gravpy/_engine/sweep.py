@@ -228,7 +228,6 @@ def _as_distances(d0: Union[float, Iterable[float], FloatArray]) -> FloatArray:
     return np.ascontiguousarray(arr)
 
 
-@checked
 @overload
 def sweep(
     setup: TestMassSetup,
@@ -267,6 +266,7 @@ def sweep(
 ) -> SweepResult: ...
 
 
+@checked
 def sweep(
     setup: Union[Setup, TestMassSetup, None] = None,
     d0: Union[float, Sequence[float], FloatArray] = 0.3,

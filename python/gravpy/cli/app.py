@@ -15,12 +15,14 @@ import shlex
 import sys
 import warnings
 from pathlib import Path
-from typing import Any, NoReturn, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, NoReturn, Optional, Sequence, Union
 
 from .._engine.limits import MAX_D0_COUNT, forcing
 from .._engine.resolution import AxisRule, Resolution
 from .._engine.setups import Setup, paper_setup
-from .._engine.test_masses import TestMassSetup
+
+if TYPE_CHECKING:
+    from .._engine.test_masses import TestMassSetup
 from .._gravpy import __version__
 from .._optional import check
 from ..io.files import same_file_as
@@ -126,7 +128,7 @@ def build_parser(command: Optional[str] = None) -> argparse.ArgumentParser:
     return parser
 
 
-def _setup(args: argparse.Namespace) -> Union[Setup, TestMassSetup]:
+def _setup(args: argparse.Namespace) -> Union[Setup, "TestMassSetup"]:
     if not args.setup:
         return paper_setup()
     # Imported here: the setup-file reader (its schema, its tables) is not needed otherwise.
@@ -251,7 +253,9 @@ def _run(args: argparse.Namespace, argv: Optional[Sequence[str]]) -> int:
 
             setup = dataclasses.replace(setup, yukawa=Yukawa(*args.yukawa))
         run = args.run
-        if isinstance(setup, TestMassSetup):
+        # Anything but a beam's Setup is a test mass's (imported only then: `gravpy table2`
+        # runs without numpy).
+        if not isinstance(setup, Setup):
             from .test_mass import test_mass_resolution
 
             run = getattr(args, "run_test_mass", None)

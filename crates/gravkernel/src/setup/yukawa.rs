@@ -82,7 +82,7 @@ fn body_spacing(shape: &BodyShape, rule: &BodyRule) -> f64 {
             ..
         } => {
             // The sector's angular rule has at least as many points as the azimuthal steps'
-            // share of its opening (geometry/sector.rs).
+            // share of its opening (crates/gravkernel/src/geometry/sector.rs).
             let share = opening / std::f64::consts::TAU;
             let across = (rule.azimuthal as f64 * share).ceil().max(1.0);
             spacing(outer_radius - inner_radius, &rule.radial)
