@@ -46,7 +46,19 @@ class YukawaData:
 
 def read_limit_csv(path: Union[str, Path]) -> tuple[FloatArray, FloatArray]:
     """A limit curve from a CSV file with the columns ``range_m`` and ``alpha`` (a header
-    line; ``#`` lines are comments): ranges in m and |alpha|, each finite and > 0."""
+    line; ``#`` lines are comments).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    ranges, alphas : ndarray
+        Ranges in m and |alpha|, each finite and > 0; a bad file raises ``ValueError``
+        naming it and the row.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -79,8 +91,23 @@ def yukawa_data(
     threads: Optional[int] = None,
     **kwargs: Any,
 ) -> YukawaData:
-    """The reach of :func:`gravpy.analysis.yukawa_reach.yukawa_reach` (``kwargs`` go to it)
-    and the limit curves of the CSV files ``overlay``.
+    """The reach of :func:`gravpy.analysis.yukawa_reach.yukawa_reach` and the limit curves of
+    the CSV files ``overlay``.
+
+    Parameters
+    ----------
+    setup : Setup, optional
+        The experiment (default: the paper's).
+    d0 : sequence of float, optional
+        Distances measured, m.
+    overlay : sequence of str or Path
+        CSV files of limit curves (:func:`read_limit_csv`).
+    ranges : sequence of float, optional
+        lambda, m.
+    resolution : Resolution, optional
+    threads : int, optional
+    **kwargs
+        Passed to :func:`gravpy.analysis.yukawa_reach.yukawa_reach`.
 
     Returns
     -------
