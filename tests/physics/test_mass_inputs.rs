@@ -225,3 +225,26 @@ fn bad_sectors_and_parts_are_refused() {
     let empty = format!("{DETECTOR}\n[[bodies]]\nkind = \"parts\"\nx = 0.0\n");
     refused(&empty, &["bodies[0].parts"]);
 }
+
+/// A rotor frequency so small or large that w^2 underflows or overflows in part, or an arm so
+/// short that the strain overflows, is refused rather than answered with inf or NaN.
+#[test]
+fn extreme_response_frequencies_are_refused() {
+    let tm = round_cylinder();
+    let c: Rigid<Complex64> = [Complex64::new(1e-11, 1e-12); 6];
+    for f_rot in [1e-162, 1e300] {
+        let m = message_of(TestMassResponse::new(&tm, &c, 2, f_rot, Suspension::FREE));
+        assert!(m.contains("rotor_frequency"), "f = {f_rot}: {m}");
+    }
+    let r = TestMassResponse::new(&tm, &c, 2, 1e-10, Suspension::FREE).unwrap();
+    assert!(message_of(r.strain(1e-320)).contains("arm_length"));
+}
+
+/// A test mass's d0 has the beam's cap: beyond it round-off is all that is left.
+#[test]
+fn test_mass_d0_is_capped() {
+    let setup = build(&format!("{DETECTOR}{ROTOR}")).unwrap();
+    let m = message_of(setup.check_distance(1e10));
+    assert!(m.contains("d0") && m.contains("at most"), "{m}");
+    setup.check_distance(1e6).unwrap();
+}

@@ -237,6 +237,8 @@ class TestMassResult:
             if not (isinstance(arm_length, (int, float)) and math.isfinite(arm_length) and arm_length > 0):
                 raise _gravpy_error(f"arm_length = {arm_length!r} is not allowed: it must be finite and > 0 m")
             strain = displacement[..., 0] / float(arm_length)
+            if not np.all(np.isfinite(strain)):
+                raise _gravpy_error(f"arm_length = {arm_length!r} is not allowed: it must be such that the strain x / L is finite")
         return TestMassResponse(displacement, np.asarray(out["angle"]).reshape(c, h, d, 3), strain)
 
     def records(self) -> list[dict[str, Any]]:
@@ -285,6 +287,9 @@ def test_mass_sweep(
         configs = [configs]
     names = list(configs) if configs is not None else setup.configuration_names()
     ns = [int(harmonics)] if isinstance(harmonics, int) else [int(n) for n in harmonics]
+    for n in ns:
+        if n < 0:
+            raise _gravpy_error(f"harmonic = {n} is not allowed: it must be an integer >= 1")
     res = resolution.to_dict() if resolution is not None else _gravpy.test_mass_resolution()
     out = _gravpy.test_mass_sweep(
         setup.to_dict(), distances, res, names, ns, threads=threads, force=force,

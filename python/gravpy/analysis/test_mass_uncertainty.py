@@ -64,9 +64,10 @@ def test_mass_inputs(setup: TestMassSetup) -> tuple[UncertainInput, ...]:
         out += [UncertainInput(f"{b}.distance", 1e-3, "rotor distance"),
                 UncertainInput(f"{b}.azimuth_deg", 0.1, "rotor azimuth"),
                 UncertainInput(f"{b}.z", 1e-3, "rotor height")]
-        for j, _ in enumerate(getattr(body, "parts", ())):
-            out += [UncertainInput(f"{b}.parts[{j}].mass", 1e-4, "part masses"),
-                    UncertainInput(f"{b}.parts[{j}].distance", 1e-5, "part radii")]
+        for j, part in enumerate(getattr(body, "parts", ())):
+            out.append(UncertainInput(f"{b}.parts[{j}].mass", 1e-4, "part masses"))
+            if math.hypot(part.x, part.y) > 0:  # a part on the rotor's axis has no radius to vary
+                out.append(UncertainInput(f"{b}.parts[{j}].distance", 1e-5, "part radii"))
     out.append(UncertainInput("detector.mass", 1e-3, "test mass"))
     return tuple(out)
 
@@ -97,6 +98,9 @@ def _locate(name: str, setup: TestMassSetup) -> None:
     if field not in _PART_FIELDS or (field not in ("mass", "distance", "x", "y", "z")
                                      and not hasattr(parts[int(j)], field)):
         raise InvalidValueError(f"input {name!r}: a part's field must be one of {list(_PART_FIELDS)} (that it has)")
+    if field == "distance" and math.hypot(parts[int(j)].x, parts[int(j)].y) == 0:
+        raise InvalidValueError(f"input {name!r}: the part sits on the rotor's axis (x = y = 0), so it has no "
+                                "distance to vary; use its x or y")
 
 
 def _part_mass_scale(part: dict[str, Any], delta: float) -> None:
@@ -254,6 +258,14 @@ def test_mass_uncertainty(
     names = list(configs) if configs is not None else setup.configuration_names()
     res = resolution if resolution is not None else test_mass_qmc_resolution()
     nominal = test_mass_sweep(setup, distances, names, list(harmonics), res, threads)
+    for what, values in (("force", nominal.force), ("torque", nominal.torque)):
+        zero = np.argwhere(values == 0)
+        if len(zero):
+            ci, hi, di, _ = zero[0]
+            n = nominal.harmonics[hi]
+            raise OutOfRangeError(
+                f"harmonics: the nominal {what} of {names[ci]} at harmonic {n}, d0 = {distances[di]:g} m is an "
+                f"exact zero (a symmetry of the setup), so its relative SU is undefined; leave harmonic {n} out")
     base = setup.to_dict()
     su = np.array([i.standard_uncertainty for i in inp])
     labels = [i.name for i in inp]
@@ -262,8 +274,13 @@ def test_mass_uncertainty(
         forces, torques = [], []
         for d in distances:
             spec, moved = _perturbed(base, d, labels, deltas)
-            r = test_mass_sweep(TestMassSetup.from_dict(spec), [moved], names, list(harmonics), res, threads,
-                                error_estimate=False)
+            try:
+                r = test_mass_sweep(TestMassSetup.from_dict(spec), [moved], names, list(harmonics), res, threads,
+                                    error_estimate=False)
+            except ValueError as e:
+                moves = ", ".join(f"{n} by {v:+.6g}" for n, v in zip(labels, deltas) if v != 0)
+                raise OutOfRangeError(f"a perturbed sample ({moves}) is not a valid setup: {e}; "
+                                      "the inputs' standard uncertainties are too large for this geometry") from None
             forces.append(r.force[:, :, 0])
             torques.append(r.torque[:, :, 0])
         return np.stack(forces, axis=2), np.stack(torques, axis=2)

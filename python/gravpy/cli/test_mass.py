@@ -168,7 +168,15 @@ def run_uncertainty(args: argparse.Namespace, setup: TestMassSetup, res: Resolut
     if not args.d0:
         raise InvalidValueError(f"--d0 is missing: a test-mass setup ({args.setup}) has no default distance")
     resolution = test_mass_qmc_resolution() if args.qmc_resolution == "coarse" else res
-    result = test_mass_uncertainty(setup, args.d0, configs=args.config, harmonics=args.harmonic or [2, 3],
+    harmonics = args.harmonic
+    if not harmonics:
+        # The default lines, less those that are exact zeros by symmetry (Virgo's odd ones).
+        from .._engine.test_masses import test_mass_sweep
+
+        nominal = test_mass_sweep(setup, args.d0, args.config, [2, 3], resolution, args.threads, error_estimate=False)
+        harmonics = [n for i, n in enumerate(nominal.harmonics)
+                     if (nominal.force[:, i] != 0).all() and (nominal.torque[:, i] != 0).all()] or [2, 3]
+    result = test_mass_uncertainty(setup, args.d0, configs=args.config, harmonics=harmonics,
                                    method=args.method, samples=args.samples, seed=args.seed,
                                    resolution=resolution, threads=args.threads)
     rows = result.records()

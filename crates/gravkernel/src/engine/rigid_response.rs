@@ -95,15 +95,34 @@ impl TestMassResponse {
             });
         }
         let inertia = test_mass.moments_of_inertia();
-        Ok(Self {
+        let response = Self {
             displacement: std::array::from_fn(|a| c[a] / translation),
             angle: std::array::from_fn(|a| -c[3 + a] / (inertia[a] * w * w)),
-        })
+        };
+        // An extreme frequency overflows (or underflows) w^2: refuse it rather than return
+        // inf or NaN.
+        let finite = |v: &Complex64| v.re.is_finite() && v.im.is_finite();
+        if !(response.displacement.iter().all(finite) && response.angle.iter().all(finite)) {
+            return Err(Error::OutOfRange {
+                field: "rotor_frequency".into(),
+                value: rotor_frequency,
+                allowed: "such that the response at n f_rot is finite".into(),
+            });
+        }
+        Ok(response)
     }
 
     /// Strain h = x / L of an arm of length `arm_length` (m) along the sensing axis x.
     pub fn strain(&self, arm_length: f64) -> Result<Complex64> {
         check_positive("arm_length", arm_length, "m")?;
-        Ok(self.displacement[0] / arm_length)
+        let h = self.displacement[0] / arm_length;
+        if !(h.re.is_finite() && h.im.is_finite()) {
+            return Err(Error::OutOfRange {
+                field: "arm_length".into(),
+                value: arm_length,
+                allowed: "such that the strain x / L is finite".into(),
+            });
+        }
+        Ok(h)
     }
 }

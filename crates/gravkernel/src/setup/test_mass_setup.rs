@@ -131,6 +131,13 @@ impl TestMassSetup {
     /// test mass in any part of its turn (on either side of it).
     pub fn check_distance(&self, d0: f64) -> Result<()> {
         check_positive("d0", d0, "m")?;
+        if d0 > crate::limits::MAX_D0 {
+            return Err(Error::OutOfRange {
+                field: "d0".into(),
+                value: d0,
+                allowed: format!("at most {:e} m", crate::limits::MAX_D0),
+            });
+        }
         for k in 0..self.bodies.len() {
             let clearance = self.clearance(k, d0);
             if clearance.is_nan() || clearance <= 0.0 {
