@@ -83,3 +83,11 @@ def test_response_and_sweep_refuse_bad_values_in_the_api() -> None:
         r.response(5.0, arm_length=1e-320)
     with pytest.raises(ValueError, match="harmonic"):
         gravpy.sweep(gravpy.load_setup(LIGO), LIGO_D0, harmonics=[-1])
+
+
+def test_spectrum_runs_with_the_default_config() -> None:
+    """The beam's default --config (CCW-CW) names two bars; the test mass takes its first."""
+    p = _cli("spectrum", "--setup", str(LIGO), "--d0", str(LIGO_D0), "--max-harmonic", "3", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["config"] == "CCW" and [r["harmonic"] for r in out["rows"]] == [1, 2, 3]

@@ -103,6 +103,7 @@ def run_spectrum(args: argparse.Namespace, setup: TestMassSetup, res: Resolution
     if args.angles is None and 2 * args.max_harmonic >= res.angles:
         res = res.replace(angles=2 * args.max_harmonic + 2)
     config = args.config if args.config != "CCW-CW" else setup.configuration_names()[0]
+    args.config = config  # the beam's default names two bars; sweep the one printed
     result = _sweep(args, setup, res, list(range(1, args.max_harmonic + 1)))
     rows = []
     for hi, n in enumerate(result.harmonics):
