@@ -91,3 +91,9 @@ def test_spectrum_runs_with_the_default_config() -> None:
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert out["config"] == "CCW" and [r["harmonic"] for r in out["rows"]] == [1, 2, 3]
+
+
+@pytest.mark.parametrize("args", [("--arm-length", "4000"), ("--pendulum-frequency", "1"), ("--pendulum-q", "10")])
+def test_response_options_without_rotor_frequency_are_refused(args: tuple[str, ...]) -> None:
+    _refused(_cli("force", "--setup", str(LIGO), "--d0", str(LIGO_D0), *args), "--rotor-frequency")
+    _refused(_cli("force", "--d0", "0.3", *args), "test-mass")

@@ -117,6 +117,8 @@ def _run_force(args: argparse.Namespace, setup: Setup, res: Resolution, progress
     for option in ("rotor_frequency", "arm_length"):
         if getattr(args, option) is not None:
             raise InvalidValueError(f"--{option.replace('_', '-')} applies to a test-mass setup ([detector] kind = \"test-mass\")")
+    if args.pendulum_frequency != 0.0 or args.pendulum_q != math.inf:
+        raise InvalidValueError("--pendulum-frequency and --pendulum-q apply to a test-mass setup ([detector] kind = \"test-mass\")")
 
     result = sweep(
         setup,

@@ -62,6 +62,10 @@ def run_force(args: argparse.Namespace, setup: TestMassSetup, res: Resolution, p
     the suspended test mass's displacement, angle and (with ``--arm-length``) strain."""
     if args.mode != "bending1" or args.error_estimate:
         raise InvalidValueError("--mode and --error-estimate apply to a beam; a test mass reports all six motions with their error bars")
+    if args.rotor_frequency is None and (args.arm_length is not None or args.pendulum_frequency != 0.0
+                                         or args.pendulum_q != float("inf")):
+        raise InvalidValueError("--pendulum-frequency, --pendulum-q and --arm-length need --rotor-frequency "
+                                "(the response is at n f_rot)")
     result = _sweep(args, setup, res, args.harmonic or [2, 3])
     args.labelled_result = None
     records = result.records()
