@@ -248,3 +248,20 @@ fn test_mass_d0_is_capped() {
     assert!(m.contains("d0") && m.contains("at most"), "{m}");
     setup.check_distance(1e6).unwrap();
 }
+
+/// The error bar's coarser sweeps count in the budget: a sweep whose value fits but whose
+/// value and bar do not is refused up front (without the bar it runs).
+#[test]
+fn the_error_bar_counts_in_the_budget() {
+    let setup = build(&format!("{DETECTOR}{ROTOR}")).unwrap();
+    let resolution = Resolution::test_mass();
+    let engine = TestMassEngine::new(setup.clone(), resolution).unwrap();
+    let value = engine.estimated_interactions(1);
+    let budget = gravkernel::limits::Budget {
+        max_interactions: 1.5 * value,
+    };
+    let engine = TestMassEngine::with_budget(setup, resolution, budget).unwrap();
+    engine.sweep(&[0.5], false).unwrap();
+    let m = message_of(engine.sweep(&[0.5], true));
+    assert!(m.contains("error bar"), "{m}");
+}

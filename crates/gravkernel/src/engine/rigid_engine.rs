@@ -301,6 +301,18 @@ impl TestMassEngine {
         } else {
             None
         };
+        if let Some(bars) = &bars {
+            // The bar's coarser sweeps cost several times the value: count them in the budget.
+            let n = distances.len();
+            let total = self.estimated_interactions(n) + bars.estimated_interactions(n);
+            self.budget.check(
+                total,
+                &format!(
+                    "the sweep and its error bar's {} coarser sweeps, {n} distance(s)",
+                    bars.len()
+                ),
+            )?;
+        }
         let mut coefficients = Vec::with_capacity(distances.len());
         let mut errors = Vec::with_capacity(distances.len());
         for (i, &d0) in distances.iter().enumerate() {

@@ -140,6 +140,20 @@ impl CoefficientBars {
         Ok(Self { comparisons })
     }
 
+    /// Point-pair interactions of the comparison sweeps over `distances` distances.
+    pub(super) fn estimated_interactions(&self, distances: usize) -> f64 {
+        self.comparisons
+            .iter()
+            .flatten()
+            .map(|e| e.estimated_interactions(distances))
+            .sum()
+    }
+
+    /// Number of comparison sweeps.
+    pub(super) fn len(&self) -> usize {
+        2 * self.comparisons.len()
+    }
+
     /// The bars `[k][c][n]` of the coefficients `base` that `engine` gave at `d0`.
     pub(super) fn at(
         &self,
