@@ -62,6 +62,10 @@ def run_force(args: argparse.Namespace, setup: TestMassSetup, res: Resolution, p
     the suspended test mass's displacement, angle and (with ``--arm-length``) strain."""
     if args.mode != "bending1" or args.error_estimate:
         raise InvalidValueError("--mode and --error-estimate apply to a beam; a test mass reports all six motions with their error bars")
+    if args.rotor_frequency is None and (args.arm_length is not None or args.pendulum_frequency != 0.0
+                                         or args.pendulum_q != float("inf")):
+        raise InvalidValueError("--pendulum-frequency, --pendulum-q and --arm-length need --rotor-frequency "
+                                "(the response is at n f_rot)")
     result = _sweep(args, setup, res, args.harmonic or [2, 3])
     args.labelled_result = None
     records = result.records()
@@ -103,6 +107,7 @@ def run_spectrum(args: argparse.Namespace, setup: TestMassSetup, res: Resolution
     if args.angles is None and 2 * args.max_harmonic >= res.angles:
         res = res.replace(angles=2 * args.max_harmonic + 2)
     config = args.config if args.config != "CCW-CW" else setup.configuration_names()[0]
+    args.config = config  # the beam's default names two bars; sweep the one printed
     result = _sweep(args, setup, res, list(range(1, args.max_harmonic + 1)))
     rows = []
     for hi, n in enumerate(result.harmonics):
@@ -168,7 +173,15 @@ def run_uncertainty(args: argparse.Namespace, setup: TestMassSetup, res: Resolut
     if not args.d0:
         raise InvalidValueError(f"--d0 is missing: a test-mass setup ({args.setup}) has no default distance")
     resolution = test_mass_qmc_resolution() if args.qmc_resolution == "coarse" else res
-    result = test_mass_uncertainty(setup, args.d0, configs=args.config, harmonics=args.harmonic or [2, 3],
+    harmonics = args.harmonic
+    if not harmonics:
+        # The default lines, less those that are exact zeros by symmetry (Virgo's odd ones).
+        from .._engine.test_masses import test_mass_sweep
+
+        nominal = test_mass_sweep(setup, args.d0, args.config, [2, 3], resolution, args.threads, error_estimate=False)
+        harmonics = [n for i, n in enumerate(nominal.harmonics)
+                     if (nominal.force[:, i] != 0).all() and (nominal.torque[:, i] != 0).all()] or [2, 3]
+    result = test_mass_uncertainty(setup, args.d0, configs=args.config, harmonics=harmonics,
                                    method=args.method, samples=args.samples, seed=args.seed,
                                    resolution=resolution, threads=args.threads)
     rows = result.records()
