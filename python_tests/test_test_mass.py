@@ -292,3 +292,16 @@ def test_a_yukawa_term_on_a_test_mass_and_a_range_too_short_for_its_rules() -> N
                         yukawa=gravpy.Yukawa(1.0, 1e-4))
     with pytest.raises(ValueError, match="yukawa.range"):
         gravpy.sweep(beam, 0.3, configs="CCW", harmonics=[2])
+
+
+def test_a_line_within_its_error_bar_warns_as_a_beams_does() -> None:
+    import warnings
+
+    s = _ligo()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gravpy.sweep(s, LIGO_D0, configs="CCW", harmonics=[2, 3])  # resolved: no warning
+    # The rotor has no 1f line (its quadrupole and hexapole give 2f, 3f, 4f, 6f, ...): the
+    # computed one is rounding, its bar far larger than it.
+    with pytest.warns(gravpy.NumericalAccuracyWarning, match="n = 1"):
+        gravpy.sweep(s, LIGO_D0, configs="CCW", harmonics=[1])

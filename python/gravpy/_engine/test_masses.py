@@ -184,8 +184,9 @@ class TestMassResult:
 
     ``force`` and ``torque`` are complex coefficients c_n of shape (config, harmonic, distance,
     3), in N and N m (torque about the centre of mass), on the convention |F_n| = 2 |c_n|;
-    ``force_error`` and ``torque_error`` bound their numerical error (``None`` without
-    ``error_estimate``).
+    ``force_error`` and ``torque_error`` bound their numerical error (``None`` with
+    ``error_bar=False``); where one exceeds 1e-3 of its vector's size, the sweep warns
+    (``NumericalAccuracyWarning``).
     """
 
     __test__ = False
@@ -295,7 +296,7 @@ def test_mass_sweep(
         setup.to_dict(), distances, res, names, ns, threads=threads, force=force,
         error_estimate=error_estimate,
     )
-    return TestMassResult(
+    result = TestMassResult(
         setup=setup,
         d0=np.asarray(distances),
         configs=tuple(names),
@@ -305,3 +306,30 @@ def test_mass_sweep(
         force_error=np.asarray(out["force_error"]) if "force_error" in out else None,
         torque_error=np.asarray(out["torque_error"]) if "torque_error" in out else None,
     )
+    _warn_where_inaccurate(result)
+    return result
+
+
+def _warn_where_inaccurate(result: TestMassResult) -> None:
+    """A NumericalAccuracyWarning, as for a beam's Gamma, where an error bar exceeds
+    RELATIVE_WARNING of the size of its vector (the force's or the torque's three
+    components): the first such entry, and how many there are."""
+    from .accuracy import RELATIVE_WARNING
+    from .caller_warnings import NumericalAccuracyWarning, warn_at_caller
+
+    for name, values, errors in (("force", result.force, result.force_error),
+                                 ("torque", result.torque, result.torque_error)):
+        if errors is None:
+            continue
+        size = np.linalg.norm(np.abs(values), axis=-1, keepdims=True)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            relative = np.where(errors > 0, errors / size, 0.0)
+        bad = np.argwhere(relative > RELATIVE_WARNING)
+        if bad.size:
+            c, h, d, a = (int(i) for i in bad[0])
+            warn_at_caller(
+                f"the numerical error bar of the {name} reaches {relative[c, h, d, a]:.1e} of its size at "
+                f"{result.configs[c]}, n = {result.harmonics[h]}, d0 = {result.d0[d]:g} m, along "
+                f"{'xyz'[a]} (and {len(bad) - 1} more), above the accuracy threshold {RELATIVE_WARNING:.0e}: "
+                "the line is too small for the resolution (or zero), or it needs more angles or points",
+                NumericalAccuracyWarning)
