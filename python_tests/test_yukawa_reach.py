@@ -54,7 +54,7 @@ def test_a_range_far_below_the_gap_has_no_reach() -> None:
 
 @pytest.mark.parametrize("kwargs, field", [
     ({"d0": [0.3]}, "d0"),
-    ({"measurement_su": 0.0, "model_su": 0.0}, "measurement_su"),
+    ({"d0": D0, "measurement_su": 0.0, "model_su": 0.0}, "measurement_su"),
     ({"ranges": [0.0]}, "ranges"),
     ({"ranges": [float("nan")]}, "ranges"),
     ({"repeats": 0}, "repeats"),
@@ -77,3 +77,16 @@ def test_the_command_prints_the_reach_and_refuses_bad_ranges() -> None:
     assert out["best"]["alpha"] == min(r["alpha"] for r in out["rows"] if r["alpha"] is not None)
     bad = _cli("yukawa-reach", "--ranges", "1", "0.1", "3")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--ranges" in bad.stderr
+
+
+def test_a_campaign_of_measurements_uses_each_ones_uncertainty() -> None:
+    campaign = gravpy.synthetic_campaign(8, seed=5).measurements
+    reach = yukawa_reach(measurements=campaign, ranges=[0.1, 10.0])
+    assert len(reach.points) == 8
+    assert np.all(np.isfinite(reach.alpha)) and reach.alpha[0] < reach.alpha[1]
+    # The statistical uncertainties of the synthetic fits are far below the planned 1.46 %,
+    # so the measured campaign reaches further than a planned one at the same points with it.
+    planned = yukawa_reach(d0=sorted({m.d0 for m in campaign}), configs=CONFIGS, ranges=[0.1])
+    assert reach.alpha[0] < planned.alpha[0]
+    with pytest.raises(ValueError, match="not both"):
+        yukawa_reach(d0=D0, measurements=campaign)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -35,7 +35,10 @@ from .._engine.resolution import AxisRule, BodyRule, Resolution
 from .._engine.setups import Cylinder, Setup, Yukawa, paper_setup
 from .._engine.sweep import sweep
 from ..errors import InvalidValueError, OutOfRangeError
-from .uncertainty import MEASURED_D0, two_bar_configurations
+from .uncertainty import two_bar_configurations
+
+if TYPE_CHECKING:
+    from .estimate import Measurement
 
 __all__ = ["YukawaReach", "yukawa_reach", "DEFAULT_RANGES", "NO_REACH_GAPS"]
 
@@ -56,24 +59,23 @@ class YukawaReach:
         lambda, m.
     alpha : ndarray
         The smallest |alpha| excluded at coverage ``k`` at each range (inf: no reach).
-    sensitivity : ndarray, shape (range, config, distance)
+    sensitivity : ndarray, shape (range, measurement)
         f = Re(Gamma_1 / Gamma_N) - 1 of each measurement (0 where there is no reach).
     numerics_limited : ndarray of bool
         True where the variation of f is within three times its numerical error bar: the
         reach there is hidden by the resolution, not by the physics (a finer ``resolution``
         may show it).
-    configs, d0, harmonic, measurement_su, model_su, repeats, k
-        The campaign and its uncertainties.
+    points : tuple of (config, harmonic, d0)
+        The campaign's measurements.
+    model_su, repeats, k
+        The model's relative uncertainty, the repeats per point and the coverage factor.
     """
 
     ranges: FloatArray
     alpha: FloatArray
     sensitivity: FloatArray
     numerics_limited: npt.NDArray[np.bool_]
-    configs: tuple[str, ...]
-    d0: FloatArray
-    harmonic: int
-    measurement_su: float
+    points: tuple[tuple[str, int, float], ...]
     model_su: float
     repeats: int
     k: float
@@ -128,6 +130,7 @@ def yukawa_reach(
     setup: Optional[Setup] = None,
     d0: Union[float, Sequence[float], FloatArray, None] = None,
     *,
+    measurements: Optional[Sequence["Measurement"]] = None,
     configs: Optional[Sequence[str]] = None,
     harmonic: int = 2,
     ranges: Union[Sequence[float], FloatArray, None] = None,
@@ -145,11 +148,19 @@ def yukawa_reach(
     setup : Setup, optional
         The experiment (default: the paper's); its own Yukawa term, if any, is replaced.
     d0 : float or sequence of float, optional
-        Distances measured, m (default: the paper's 300..420 mm).
+        A planned campaign: the distances to measure, m, each in every configuration of
+        ``configs`` at ``harmonic``, each with ``measurement_su``.
+    measurements : sequence of Measurement, optional
+        A campaign (``gravpy.read_measurements_csv``, ``gravpy.synthetic_campaign``): each
+        measurement's configuration, harmonic and d0, and its own statistical uncertainty of G
+        from :func:`gravpy.estimate_g`, which carries the measurement chain's budget. Without
+        it and without ``d0``: the synthetic campaign ``gravpy.synthetic_campaign(28)``. The
+        systematic part of the budget is common to all measurements and rescales G, which is
+        free; it is not counted.
     configs : sequence of str, optional
-        Configurations measured (default: the four in which both bars turn).
+        A planned campaign's configurations (default: the four in which both bars turn).
     harmonic : int
-        The harmonic measured (default 2).
+        A planned campaign's harmonic (default 2).
     ranges : sequence of float, optional
         lambda, m (default: :data:`DEFAULT_RANGES`, 1 mm to 100 m).
     measurement_su : float
@@ -171,45 +182,67 @@ def yukawa_reach(
     YukawaReach
     """
     s = setup if setup is not None else paper_setup()
-    distances = MEASURED_D0 if d0 is None else np.atleast_1d(np.asarray(d0, dtype=np.float64))
     lams = DEFAULT_RANGES if ranges is None else np.atleast_1d(np.asarray(ranges, dtype=np.float64))
-    names = list(configs) if configs is not None else two_bar_configurations(s)
     for name, value, low in (("measurement_su", measurement_su, 0.0), ("model_su", model_su, 0.0), ("k", k, 0.0)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= low):
             raise OutOfRangeError(f"{name} = {value!r} is not allowed: it must be finite and >= {low:g}")
-    if measurement_su == 0 and model_su == 0:
-        raise OutOfRangeError("measurement_su and model_su are both 0: a campaign without uncertainty excludes everything")
     if isinstance(repeats, bool) or not isinstance(repeats, int) or not 1 <= repeats <= 10**6:
         raise OutOfRangeError(f"repeats = {repeats!r} is not allowed: it must be an integer from 1 to 1e6")
     if lams.ndim != 1 or lams.size == 0 or lams.size > 200 or not np.all(np.isfinite(lams) & (lams > 0)):
         raise OutOfRangeError("ranges must be 1 to 200 finite ranges > 0 m")
-    if distances.ndim != 1 or distances.size < 2:
-        raise InvalidValueError("d0 must name at least two distances: with one, G absorbs any Yukawa term")
-    base = resolution if resolution is not None else Resolution.default()
     newton_setup = dataclasses.replace(s, yukawa=None)
+    if d0 is not None and measurements is not None:
+        raise InvalidValueError("give d0 (a planned campaign) or measurements (a campaign), not both")
+    if d0 is not None:
+        distances = np.atleast_1d(np.asarray(d0, dtype=np.float64))
+        names = list(configs) if configs is not None else two_bar_configurations(s)
+        if distances.ndim != 1 or distances.size < 2:
+            raise InvalidValueError("d0 must name at least two distances: with one, G absorbs any Yukawa term")
+        if measurement_su == 0 and model_su == 0:
+            raise OutOfRangeError("measurement_su and model_su are both 0: a campaign without uncertainty excludes everything")
+        points = [(c, int(harmonic), float(x)) for c in names for x in distances]
+        variances = np.full(len(points), measurement_su**2 / repeats + model_su**2)
+    else:
+        from .estimate import estimate_g, synthetic_campaign
+
+        campaign = list(measurements) if measurements is not None else \
+            list(synthetic_campaign(28, setup=newton_setup).measurements)
+        if len({(m.config, m.harmonic, m.d0) for m in campaign}) < 2:
+            raise InvalidValueError("measurements must hold at least two different points: with one, "
+                                    "G absorbs any Yukawa term")
+        estimate = estimate_g(campaign, newton_setup, gamma_rel_su=model_su, resolution=resolution,
+                              threads=threads)
+        points = [(m.config, int(m.harmonic), float(m.d0)) for m in campaign]
+        # The statistical part is each measurement's own; the model's is added as independent.
+        variances = np.array([v.statistical**2 / repeats + model_su**2 for v in estimate.values])
+        distances = np.unique([p[2] for p in points])
+        names = sorted({p[0] for p in points})
+    weights = 1.0 / variances
+    base = resolution if resolution is not None else Resolution.default()
     gap = min(min(row) for row in _gravpy.clearances(newton_setup.to_dict(), [float(x) for x in distances]))
-    variance = measurement_su**2 / repeats + model_su**2
-    f = np.zeros((lams.size, len(names), distances.size))
+    harmonics = sorted({p[1] for p in points})
+    where = [(names.index(c), harmonics.index(h), int(np.searchsorted(distances, x))) for c, h, x in points]
+    f = np.zeros((lams.size, len(points)))
     alpha = np.full(lams.size, math.inf)
     hidden = np.zeros(lams.size, dtype=bool)
     for i, lam in enumerate(lams):
         if lam < gap / NO_REACH_GAPS:
             continue
         res = _resolution_for(newton_setup, float(lam), base)
-        kwargs: dict[str, Any] = dict(configs=names, harmonics=[harmonic], resolution=res, threads=threads)
+        kwargs: dict[str, Any] = dict(configs=names, harmonics=harmonics, resolution=res, threads=threads)
         newton = sweep(newton_setup, distances, **kwargs)
         yukawa = sweep(dataclasses.replace(newton_setup, yukawa=Yukawa(1.0, float(lam))), distances, **kwargs)
-        f[i] = np.real(yukawa.gamma[:, 0, :] / newton.gamma[:, 0, :]) - 1.0
-        centred = f[i] - f[i].mean()  # equal weights: every measurement has the same variance
+        pick = tuple(np.array(where).T)
+        g_n, g_y = newton.gamma[pick], yukawa.gamma[pick]
+        f[i] = np.real(g_y / g_n) - 1.0
+        centred = f[i] - np.sum(weights * f[i]) / np.sum(weights)
         # The ratio's own numerical error: a variation of f no larger than three times it is
         # the quadrature's, not the Yukawa term's, and reaches nothing.
         assert newton.gamma_error is not None and yukawa.gamma_error is not None
-        numerical = np.abs(newton.gamma_error[:, 0, :] / newton.gamma[:, 0, :]) \
-            + np.abs(yukawa.gamma_error[:, 0, :] / yukawa.gamma[:, 0, :])
+        numerical = np.abs(newton.gamma_error[pick] / g_n) + np.abs(yukawa.gamma_error[pick] / g_y)
         if float(np.sqrt(np.mean(centred**2))) <= 3.0 * float(numerical.max()):
             f[i] = 0.0
             hidden[i] = True
             continue
-        alpha[i] = k / math.sqrt(float(np.sum(centred**2)) / variance)
-    return YukawaReach(lams, alpha, f, hidden, tuple(names), distances, int(harmonic), float(measurement_su),
-                       float(model_su), int(repeats), float(k))
+        alpha[i] = k / math.sqrt(float(np.sum(weights * centred**2)))
+    return YukawaReach(lams, alpha, f, hidden, tuple(points), float(model_su), int(repeats), float(k))

@@ -21,17 +21,21 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "yukawa-reach", parents=[common],
         help="the |alpha| of a Yukawa term a campaign excludes at each range, G free",
         description="For each range lambda (default 1 mm to 100 m), the smallest |alpha| of "
-        "V = -G m1 m2 / r (1 + alpha e^(-r/lambda)) that the campaign (the configurations and "
-        "distances measured, each with its relative uncertainty) excludes at coverage k, with "
-        "G fitted from the same data (docs/design.md#yukawa-reach). Default: the paper's "
-        "campaign, n = 2, 1.46 %% per measurement and 0.14 %% model uncertainty.",
+        "V = -G m1 m2 / r (1 + alpha e^(-r/lambda)) that a campaign excludes at coverage k, with "
+        "G fitted from the same data (docs/design.md#yukawa-reach). The campaign: a measurement "
+        "CSV as estimate-g reads it (--measurements), each measurement with its own uncertainty "
+        "of G and the model's; or a synthetic one (default, --synthetic N); or a planned one "
+        "(--d0, --config, --harmonic, --measurement-su).",
     )
     y.set_defaults(run=_run, out_formats=(".json", ".csv"))
-    y.add_argument("--d0", type=float, action=AppendDistance, metavar="M", help="distance measured, m (repeatable; default: 0.300..0.420 in 10 mm steps)")
-    y.add_argument("--config", action="append", metavar="NAME", help="configuration measured (repeatable; default: every two-bar one)")
-    y.add_argument("--harmonic", type=int, default=2, metavar="N", help="harmonic measured (default: %(default)s)")
+    y.add_argument("--measurements", metavar="FILE", help="measurement CSV (the estimate-g format)")
+    y.add_argument("--synthetic", type=int, default=28, metavar="N", help="measurements of the synthetic campaign used without --measurements or --d0 (default: %(default)s)")
+    y.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the synthetic campaign (default: %(default)s)")
+    y.add_argument("--d0", type=float, action=AppendDistance, metavar="M", help="a planned campaign: distance to measure, m (repeatable)")
+    y.add_argument("--config", action="append", metavar="NAME", help="a planned campaign's configuration (repeatable; default: every two-bar one)")
+    y.add_argument("--harmonic", type=int, default=2, metavar="N", help="a planned campaign's harmonic (default: %(default)s)")
     y.add_argument("--ranges", type=float, nargs=3, metavar=("MIN", "MAX", "COUNT"), help="lambda from MIN to MAX m, COUNT log-spaced values (default: 1e-3 100 21)")
-    y.add_argument("--measurement-su", type=relative_uncertainty, default=0.0146, metavar="F", help="relative SU of one measurement (default: %(default)s)")
+    y.add_argument("--measurement-su", type=relative_uncertainty, default=0.0146, metavar="F", help="a planned campaign's relative SU of one measurement (default: %(default)s)")
     y.add_argument("--model-su", type=relative_uncertainty, default=0.0014, metavar="F", help="relative SU of the model (default: %(default)s)")
     y.add_argument("--repeats", type=int, default=1, metavar="N", help="measurements per configuration and distance (default: %(default)s)")
     y.add_argument("--k", type=bounded(0.0, 100.0, "a coverage factor"), default=1.96, metavar="K", help="coverage factor (default: %(default)s, 95 %%)")
@@ -49,19 +53,33 @@ def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool
             raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
                                   "(m) and COUNT an integer from 2 to 200")
         ranges = np.logspace(math.log10(low), math.log10(high), int(count))
-    reach = yukawa_reach(setup, args.d0, configs=args.config, harmonic=args.harmonic, ranges=ranges,
-                         measurement_su=args.measurement_su, model_su=args.model_su, repeats=args.repeats,
-                         k=args.k, resolution=res, threads=args.threads)
+    measurements = None
+    if args.d0 is None:
+        if args.measurements is not None:
+            from ..io.measurements import read_measurements_csv
+
+            measurements = read_measurements_csv(args.measurements)
+        else:
+            from ..analysis.estimate import synthetic_campaign
+
+            if not 2 <= args.synthetic <= 10_000:
+                raise OutOfRangeError(f"--synthetic = {args.synthetic} is not allowed: it must be from 2 to 10000")
+            measurements = list(synthetic_campaign(args.synthetic, setup=setup, seed=args.seed).measurements)
+    reach = yukawa_reach(setup, args.d0, measurements=measurements, configs=args.config, harmonic=args.harmonic,
+                         ranges=ranges, measurement_su=args.measurement_su, model_su=args.model_su,
+                         repeats=args.repeats, k=args.k, resolution=res, threads=args.threads)
     best_range, best_alpha = reach.best()
     rows = reach.records()
+    campaign = (f"measurements {args.measurements}" if args.measurements and args.d0 is None
+                else f"a synthetic campaign of {args.synthetic} (seed {args.seed})" if args.d0 is None
+                else "a planned campaign")
     out: dict[str, Any] = {"rows": rows, "best": {"range_m": best_range, "alpha": best_alpha},
-           "k": reach.k, "configs": list(reach.configs), "d0": [float(x) for x in reach.d0],
-           "harmonic": reach.harmonic, "measurement_su": reach.measurement_su, "model_su": reach.model_su,
-           "repeats": reach.repeats}
+                           "k": reach.k, "campaign": campaign,
+                           "points": [{"config": c, "harmonic": h, "d0": x} for c, h, x in reach.points],
+                           "model_su": reach.model_su, "repeats": reach.repeats}
     if not args.json:
-        print(f"|alpha| excluded at k = {reach.k:g} with G free: {len(reach.configs)} configuration(s) x "
-              f"{len(reach.d0)} distance(s), n = {reach.harmonic}, {100 * reach.measurement_su:g} % per measurement, "
-              f"{100 * reach.model_su:g} % model")
+        print(f"|alpha| excluded at k = {reach.k:g} with G free: {campaign}, {len(reach.points)} "
+              f"measurement(s), {100 * reach.model_su:g} % model uncertainty")
         print(f"{'lambda (m)':>12} {'|alpha|':>12}")
         for r in rows:
             shown = f"{r['alpha']:12.4g}" if r["alpha"] is not None else (
