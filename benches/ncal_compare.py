@@ -12,7 +12,9 @@ Two comparisons:
    both times are wall times on every core (numpy's BLAS-free pair sums run on one).
 2. **The accuracy each reaches.** The peer's midpoint cells converge at second order; gravpy's
    Gauss-Legendre rules geometrically, with an error bar. Both are printed against the
-   independent reference (``python_tests/_test_mass_reference.py``): 19.15202 / 9.05787 pN.
+   independent reference (``python_tests/_test_mass_reference.py``): 19.15202 / 9.05787 pN
+   (six digits: differences below 5e-7 are its rounding). Then gravpy at the coarsest of a
+   few resolutions whose error bar is below the peer's actual error: the same accuracy.
 
 Prints the times, the pair counts, the forces, their errors and the ratio.
 """
@@ -79,10 +81,34 @@ def main() -> None:
     print(f"numpy peer, midpoint cells ({peer['pairs']:.3g} pairs): {peer_t * 1e3:8.1f} ms")
     for n, v, ref in zip((2, 3), peer_fx, REFERENCE):
         print(f"   {n}f: {v * 1e12:.7f} pN, off the reference by {abs(v - ref) / ref:.1e}")
+    # The same accuracy: the coarsest of a few gravpy resolutions whose error bar is below the
+    # peer's actual error, timed with its bar (the bar is what shows the accuracy).
+    target = float(np.max(np.abs(peer_fx - REFERENCE) / REFERENCE))
+    from gravpy import AxisRule, BodyRule
+
+    coarse = None
+    import warnings
+
+    warnings.simplefilter("ignore", gravpy.NumericalAccuracyWarning)  # the coarse tries warn
+    # The aliasing part of the bar reads the last harmonics below Nyquist, where the 4f and 6f
+    # lines stand at fewer than 32 angles: every try keeps 32.
+    for order, body, angles in ((4, (1, 2, 8, 2), 32), (6, (1, 3, 12, 3), 32), (8, (1, 4, 16, 4), 32)):
+        candidate = res.replace(detector_length=AxisRule(1, order), detector_width=AxisRule(1, order),
+                                detector_height=AxisRule(1, order), angles=angles,
+                                body=BodyRule(AxisRule(1, body[1]), body[2], AxisRule(1, body[3])))
+        c = gravpy.sweep(setup, LIGO_D0, configs="CCW", harmonics=[2, 3], resolution=candidate)
+        assert c.force_error is not None
+        if np.all(c.force_error[0, :, 0, 0] < target * np.abs(c.force[0, :, 0, 0])):
+            coarse = candidate
+            break
     per_pair = (peer_t / peer["pairs"]) / (t_no_bar / pairs)
-    print(f"gravpy is {peer_t / t_no_bar:.0f}x faster on this run, {per_pair:.0f}x per pair, "
-          f"and {np.max(np.abs(peer_fx - REFERENCE) / REFERENCE) / np.max(np.abs(fx - REFERENCE) / REFERENCE):.0e}x "
-          "more accurate")
+    print(f"the same work (pairs): gravpy is {peer_t / t_no_bar:.0f}x faster on this run, {per_pair:.0f}x per "
+          f"pair, and {target / np.max(np.abs(fx - REFERENCE) / REFERENCE):.0e}x more accurate")
+    if coarse is not None:
+        t_coarse = _best(lambda: gravpy.sweep(setup, LIGO_D0, configs="CCW", harmonics=[2, 3], resolution=coarse), 5)
+        print(f"the same accuracy ({target:.1e}, shown by gravpy's error bar): gravpy {t_coarse * 1e3:.2f} ms "
+              f"with its bar at {coarse.detector_length.order}^3 nodes and {coarse.angles} angles, "
+              f"{peer_t / t_coarse:.0f}x faster")
 
 
 if __name__ == "__main__":

@@ -5,8 +5,9 @@
 //!    against the rotor's 1280 points at one angle, in point-pair interactions per second, on
 //!    each path this CPU supports; beside it, the beam's one-coordinate `modal_sum` on the
 //!    same pairs (force x alone), for the cost of six coordinates in one pass.
-//! 2. `ligo`: the 2f and 3f forces at the default resolution, without and with the error bar,
-//!    and one sample of the QMC's resolution (8 points per axis); on every core.
+//! 2. `ligo`: building the engine, the 2f and 3f forces at the default resolution, without and
+//!    with the error bar, and one sample of the QMC's resolution (8 points per axis); on every
+//!    core.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -76,6 +77,9 @@ fn bench_ligo(c: &mut Criterion) {
     group
         .measurement_time(Duration::from_secs(5))
         .sample_size(20);
+    group.bench_function("engine-new", |b| {
+        b.iter(|| TestMassEngine::new(black_box(setup.clone()), Resolution::test_mass()).unwrap())
+    });
     let engine = TestMassEngine::new(setup.clone(), Resolution::test_mass()).unwrap();
     group.bench_function("2f3f/default/no-bar", |b| {
         b.iter(|| engine.sweep(black_box(&[LIGO_D0]), false).unwrap())
