@@ -59,6 +59,7 @@ def test_a_range_far_below_the_gap_has_no_reach() -> None:
     ({"ranges": [float("nan")]}, "ranges"),
     ({"repeats": 0}, "repeats"),
     ({"k": -1.0}, "k"),
+    ({"d0": [0.1, 0.3]}, "d0"),  # the bars would hit the detector at 0.1 m
 ])
 def test_bad_input_names_the_argument(kwargs: dict[str, object], field: str) -> None:
     with pytest.raises(ValueError, match=field):

@@ -218,6 +218,8 @@ def yukawa_reach(
         distances = np.unique([p[2] for p in points])
         names = sorted({p[0] for p in points})
     weights = 1.0 / variances
+    for x in distances:
+        newton_setup.check_distance(float(x))  # a rotor that would hit the detector, first
     base = resolution if resolution is not None else Resolution.default()
     gap = min(min(row) for row in _gravpy.clearances(newton_setup.to_dict(), [float(x) for x in distances]))
     harmonics = sorted({p[1] for p in points})
