@@ -16,7 +16,7 @@ from typing import Any, Optional, Sequence, Union
 import numpy as np
 
 from .. import _gravpy
-from ..errors import ArgumentTypeError
+from ..errors import ArgumentTypeError, OutOfRangeError
 from .arguments import check_fields, checked
 from .arrays import ComplexArray, FloatArray
 from .resolution import Resolution
@@ -236,10 +236,10 @@ class TestMassResult:
         strain = None
         if arm_length is not None:
             if not (isinstance(arm_length, (int, float)) and math.isfinite(arm_length) and arm_length > 0):
-                raise _gravpy_error(f"arm_length = {arm_length!r} is not allowed: it must be finite and > 0 m")
+                raise OutOfRangeError(f"arm_length = {arm_length!r} is not allowed: it must be finite and > 0 m")
             strain = displacement[..., 0] / float(arm_length)
             if not np.all(np.isfinite(strain)):
-                raise _gravpy_error(f"arm_length = {arm_length!r} is not allowed: it must be such that the strain x / L is finite")
+                raise OutOfRangeError(f"arm_length = {arm_length!r} is not allowed: it must be such that the strain x / L is finite")
         return TestMassResponse(displacement, np.asarray(out["angle"]).reshape(c, h, d, 3), strain)
 
     def records(self) -> list[dict[str, Any]]:
@@ -264,12 +264,6 @@ class TestMassResult:
         return rows
 
 
-def _gravpy_error(message: str) -> Exception:
-    from ..errors import OutOfRangeError
-
-    return OutOfRangeError(message)
-
-
 @checked
 def test_mass_sweep(
     setup: TestMassSetup,
@@ -290,12 +284,15 @@ def test_mass_sweep(
     ns = [int(harmonics)] if isinstance(harmonics, int) else [int(n) for n in harmonics]
     for n in ns:
         if n < 0:
-            raise _gravpy_error(f"harmonic = {n} is not allowed: it must be an integer >= 1")
+            raise OutOfRangeError(f"harmonic = {n} is not allowed: it must be an integer >= 1")
     res = resolution.to_dict() if resolution is not None else _gravpy.test_mass_resolution()
-    out = _gravpy.test_mass_sweep(
-        setup.to_dict(), distances, res, names, ns, threads=threads, force=force,
-        error_estimate=error_estimate,
-    )
+    from .progress_bar import distance_progress
+
+    with distance_progress(progress, len(distances)) as callback:
+        out = _gravpy.test_mass_sweep(
+            setup.to_dict(), distances, res, names, ns, threads=threads, progress=callback,
+            force=force, error_estimate=error_estimate,
+        )
     result = TestMassResult(
         setup=setup,
         d0=np.asarray(distances),

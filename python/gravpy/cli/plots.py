@@ -18,7 +18,7 @@ from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from .._engine.limits import MAX_D0_COUNT
 from .._optional import require
-from .values import bounded, relative_uncertainty
+from .values import bounded, log_ranges, relative_uncertainty
 from ..errors import InvalidValueError, OutOfRangeError, with_context
 
 __all__ = ["register", "FIGURE_HELP"]
@@ -131,17 +131,9 @@ Computed = tuple[Any, dict[str, Any], dict[str, Any]]
 
 
 def _yukawa(args: argparse.Namespace, setup: Setup, res: Resolution) -> Computed:
-    import math
-
     from ..plots import yukawa_data
 
-    ranges = None
-    if args.ranges is not None:
-        low, high, count = args.ranges
-        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high and count == int(count) and 2 <= count <= 200):
-            raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
-                                  "(m) and COUNT an integer from 2 to 200")
-        ranges = list(np.logspace(math.log10(low), math.log10(high), int(count)))
+    ranges = log_ranges(args.ranges)
     d = yukawa_data(setup, overlay=args.overlay, ranges=ranges, resolution=res, threads=args.threads)
     best_range, best_alpha = d.reach.best()
     return d, {"best": {"range_m": best_range, "alpha": best_alpha}}, {}

@@ -9,6 +9,7 @@ import math
 from typing import Any, Callable, Optional, Sequence, Union
 
 from .._engine.limits import MAX_D0_COUNT
+from ..errors import OutOfRangeError
 
 __all__ = ["AppendDistance", "bounded", "non_empty", "relative_uncertainty"]
 
@@ -72,6 +73,20 @@ def yukawa_term(text: str) -> tuple[float, float]:
 
 
 yukawa_term.__name__ = "ALPHA,RANGE"  # what argparse calls the type in its messages
+
+
+def log_ranges(values: Optional[Sequence[float]]) -> Optional[list[float]]:
+    """``--ranges MIN MAX COUNT``: COUNT log-spaced ranges from MIN to MAX m (None when the
+    option is absent)."""
+    if values is None:
+        return None
+    low, high, count = values
+    if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high and count == int(count)
+            and 2 <= count <= 200):
+        raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
+                              "(m) and COUNT an integer from 2 to 200")
+    step = (math.log10(high) - math.log10(low)) / (int(count) - 1)
+    return [10 ** (math.log10(low) + step * i) for i in range(int(count))]
 
 
 class AppendDistance(argparse.Action):

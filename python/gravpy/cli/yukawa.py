@@ -4,13 +4,12 @@ G fitted from the same data (registered by :func:`gravpy.cli.build_parser`)."""
 from __future__ import annotations
 
 import argparse
-import math
 from typing import Any
 
 from .._engine.resolution import Resolution
 from .._engine.setups import Setup
 from ..errors import OutOfRangeError
-from .values import AppendDistance, bounded, relative_uncertainty
+from .values import AppendDistance, bounded, log_ranges, relative_uncertainty
 
 __all__ = ["register"]
 
@@ -42,17 +41,9 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
 
 
 def _run(args: argparse.Namespace, setup: Setup, res: Resolution, progress: bool) -> dict[str, Any]:
-    import numpy as np
-
     from ..analysis.yukawa_reach import yukawa_reach
 
-    ranges = None
-    if args.ranges is not None:
-        low, high, count = args.ranges
-        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high and count == int(count) and 2 <= count <= 200):
-            raise OutOfRangeError(f"--ranges {low:g} {high:g} {count:g} is not allowed: it must be 0 < MIN < MAX "
-                                  "(m) and COUNT an integer from 2 to 200")
-        ranges = np.logspace(math.log10(low), math.log10(high), int(count))
+    ranges = log_ranges(args.ranges)
     measurements = None
     if args.d0 is None:
         if args.measurements is not None:

@@ -38,10 +38,6 @@ pub(super) fn avx2(nodes: &PackedNodes, src: &Sources<'_>) -> Option<f64> {
 #[target_feature(enable = "avx512f")]
 unsafe fn modal_sum_avx512(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
     let mut total = 0.0;
-    let one = _mm512_set1_pd(1.0);
-    let c1 = _mm512_set1_pd(1.5);
-    let c2 = _mm512_set1_pd(15.0 / 8.0);
-    let c3 = _mm512_set1_pd(35.0 / 16.0);
     for c in 0..nodes.chunks() {
         let o = c * LANES;
         // SAFETY: o + LANES <= padded length of every node array.
@@ -61,13 +57,7 @@ unsafe fn modal_sum_avx512(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
             let dy = _mm512_sub_pd(_mm512_set1_pd(src.y[e]), ny);
             let dz = _mm512_sub_pd(_mm512_set1_pd(src.z[e]), nz);
             let r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-            let y0 = _mm512_rsqrt14_pd(r2);
-            let y0_sq = _mm512_mul_pd(y0, y0);
-            let err = _mm512_fnmadd_pd(r2, y0_sq, one);
-            let series = _mm512_fmadd_pd(_mm512_fmadd_pd(c3, err, c2), err, c1);
-            // m y0^3, then the correction m y0^3 (1 + e series).
-            let m_y0_cubed = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(src.m[e]), y0), y0_sq);
-            let s = _mm512_fmadd_pd(_mm512_mul_pd(m_y0_cubed, err), series, m_y0_cubed);
+            let s = scaled_inv_r3_avx512(r2, _mm512_set1_pd(src.m[e]));
             let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
             acc = _mm512_fmadd_pd(s, dot, acc);
         }
@@ -124,4 +114,24 @@ unsafe fn modal_sum_avx2(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
         total += reduce_lanes(lanes);
     }
     total
+}
+
+/// m r^-3 from r^2 and m on 8 lanes: y0 = `vrsqrt14pd`(r^2), e = 1 - r^2 y0^2, and
+/// m y0^3 (1 + e (3/2 + e (15/8 + 35/16 e))) (the series of [`modal_sum_avx512`]). Every
+/// AVX-512F loop of the kernel (modal, field, Yukawa) takes r^-3 from here; inlined into
+/// each, the constants are hoisted out of its loop.
+#[target_feature(enable = "avx512f")]
+#[inline]
+pub(super) fn scaled_inv_r3_avx512(r2: __m512d, m: __m512d) -> __m512d {
+    let one = _mm512_set1_pd(1.0);
+    let c1 = _mm512_set1_pd(1.5);
+    let c2 = _mm512_set1_pd(15.0 / 8.0);
+    let c3 = _mm512_set1_pd(35.0 / 16.0);
+    let y0 = _mm512_rsqrt14_pd(r2);
+    let y0_sq = _mm512_mul_pd(y0, y0);
+    let err = _mm512_fnmadd_pd(r2, y0_sq, one);
+    let series = _mm512_fmadd_pd(_mm512_fmadd_pd(c3, err, c2), err, c1);
+    // m y0^3, then the correction m y0^3 (1 + e series).
+    let m_y0_cubed = _mm512_mul_pd(_mm512_mul_pd(m, y0), y0_sq);
+    _mm512_fmadd_pd(_mm512_mul_pd(m_y0_cubed, err), series, m_y0_cubed)
 }

@@ -71,10 +71,6 @@ unsafe fn field_avx512(
     z: &[f64; LANES],
     src: &Sources<'_>,
 ) -> BlockField {
-    let one = _mm512_set1_pd(1.0);
-    let c1 = _mm512_set1_pd(1.5);
-    let c2 = _mm512_set1_pd(15.0 / 8.0);
-    let c3 = _mm512_set1_pd(35.0 / 16.0);
     // SAFETY: each array holds exactly 8 f64.
     let (nx, ny, nz) = unsafe {
         (
@@ -93,12 +89,7 @@ unsafe fn field_avx512(
         let dy = _mm512_sub_pd(_mm512_set1_pd(src.y[e]), ny);
         let dz = _mm512_sub_pd(_mm512_set1_pd(src.z[e]), nz);
         let r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-        let y0 = _mm512_rsqrt14_pd(r2);
-        let y0_sq = _mm512_mul_pd(y0, y0);
-        let err = _mm512_fnmadd_pd(r2, y0_sq, one);
-        let series = _mm512_fmadd_pd(_mm512_fmadd_pd(c3, err, c2), err, c1);
-        let m_y0_cubed = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(src.m[e]), y0), y0_sq);
-        let s = _mm512_fmadd_pd(_mm512_mul_pd(m_y0_cubed, err), series, m_y0_cubed);
+        let s = super::x86::scaled_inv_r3_avx512(r2, _mm512_set1_pd(src.m[e]));
         gx = _mm512_fmadd_pd(s, dx, gx);
         gy = _mm512_fmadd_pd(s, dy, gy);
         gz = _mm512_fmadd_pd(s, dz, gz);

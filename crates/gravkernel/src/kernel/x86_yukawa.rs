@@ -145,9 +145,6 @@ pub(super) fn exp_neg_lanes_avx512(x: [f64; 8]) -> Option<[f64; 8]> {
 unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
     let mut total = 0.0;
     let one = _mm512_set1_pd(1.0);
-    let c1 = _mm512_set1_pd(1.5);
-    let c2 = _mm512_set1_pd(15.0 / 8.0);
-    let c3 = _mm512_set1_pd(35.0 / 16.0);
     let inverse_range = _mm512_set1_pd(law.inverse_range);
     for c in 0..nodes.chunks() {
         let o = c * LANES;
@@ -168,12 +165,8 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
             let dy = _mm512_sub_pd(_mm512_set1_pd(src.y[e]), ny);
             let dz = _mm512_sub_pd(_mm512_set1_pd(src.z[e]), nz);
             let r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-            let y0 = _mm512_rsqrt14_pd(r2);
-            let y0_sq = _mm512_mul_pd(y0, y0);
-            let err = _mm512_fnmadd_pd(r2, y0_sq, one);
-            let series = _mm512_fmadd_pd(_mm512_fmadd_pd(c3, err, c2), err, c1);
-            let y0_cubed = _mm512_mul_pd(y0, y0_sq);
-            let inv_r3 = _mm512_fmadd_pd(_mm512_mul_pd(y0_cubed, err), series, y0_cubed);
+            // m = 1: (1 y0) y0^2 is y0^3 bit for bit.
+            let inv_r3 = super::x86::scaled_inv_r3_avx512(r2, one);
             let x = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, r2), inv_r3), inverse_range);
             let decay = exp_neg_avx512(x);
             let yukawa = _mm512_fmadd_pd(x, decay, decay);
