@@ -7,9 +7,12 @@ numpy peer that sums point pairs as point-mass codes (NEWT, FROMAGE) do
 
 Two comparisons:
 
-1. **The same work.** The peer's cells are chosen so that it sums as many point pairs as
-   gravpy's default resolution does (1000 test-mass nodes x 1280 rotor points x 32 angles);
-   both times are wall times on every core (numpy's BLAS-free pair sums run on one).
+1. **The same work.** The peer's cells are chosen so that its rule has as many point pairs as
+   gravpy's default resolution (1000 test-mass nodes x 1280 rotor points x 32 angles). gravpy
+   sums 2/5 of them: one cylinder of each group of congruent ones (two radii), whose
+   coefficients it turns for the copies (docs/design.md, "Congruent parts"); the peer sums
+   every pair, as NEWT and FROMAGE do. Both times are wall times on every core (numpy's
+   BLAS-free pair sums run on one). The ratio per pair summed is printed beside.
 2. **The accuracy each reaches.** The peer's midpoint cells converge at second order; gravpy's
    Gauss-Legendre rules geometrically, with an error bar. Both are printed against the
    independent reference (``python_tests/_test_mass_reference.py``): 19.15202 / 9.05787 pN
@@ -101,9 +104,15 @@ def main() -> None:
         if np.all(c.force_error[0, :, 0, 0] < target * np.abs(c.force[0, :, 0, 0])):
             coarse = candidate
             break
-    per_pair = (peer_t / peer["pairs"]) / (t_no_bar / pairs)
-    print(f"the same work (pairs): gravpy is {peer_t / t_no_bar:.0f}x faster on this run, {per_pair:.0f}x per "
-          f"pair, and {target / np.max(np.abs(fx - REFERENCE) / REFERENCE):.0e}x more accurate")
+    # The pairs gravpy sums: one cylinder of each group of copies at one radius and height.
+    parts = setup.bodies[0].parts
+    groups = len({(round(float(np.hypot(p.x, p.y)), 12), p.z) for p in parts})
+    summed = pairs * groups / len(parts)
+    per_pair = (peer_t / peer["pairs"]) / (t_no_bar / summed)
+    print(f"the same work (the same rules): gravpy is {peer_t / t_no_bar:.0f}x faster on this run, "
+          f"summing {summed:.3g} of the {pairs:.3g} pairs ({peer_t / peer['pairs'] * pairs / t_no_bar:.0f}x "
+          f"on equal pair counts), {per_pair:.0f}x per pair summed, and "
+          f"{target / np.max(np.abs(fx - REFERENCE) / REFERENCE):.0e}x more accurate")
     if coarse is not None:
         t_coarse = _best(lambda: gravpy.sweep(setup, LIGO_D0, configs="CCW", harmonics=[2, 3], resolution=coarse), 5)
         print(f"the same accuracy ({target:.1e}, shown by gravpy's error bar): gravpy {t_coarse * 1e3:.2f} ms "

@@ -18,7 +18,8 @@
 //! 7. `fast_kernel`: the fast kernel against the reference double loop, and thread-count
 //!    independence;
 //! 8. `bad_input`: bad input is refused with errors that name the field, and never panics;
-//! 9. `test_mass`, `test_mass_symmetry`, `test_mass_inputs`: the rigid test mass: the LIGO and
+//! 9. `test_mass`, `test_mass_symmetry`, `test_mass_inputs`, `test_mass_parts`: the rigid test
+//!    mass: the LIGO and
 //!    Virgo calibrators' published numbers, the leading-order quadrupole, the shell theorem,
 //!    Newton's third law, the torque as the moment of the force density, mirror and rotation
 //!    symmetries, the suspended response, and bad setup files refused.
@@ -41,6 +42,7 @@ mod support;
 mod symmetry;
 mod test_mass;
 mod test_mass_inputs;
+mod test_mass_parts;
 mod test_mass_symmetry;
 mod yukawa;
 mod yukawa_kernel;

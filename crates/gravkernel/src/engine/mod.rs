@@ -18,6 +18,7 @@ mod quadrature_indicator;
 pub mod response;
 pub mod rigid_engine;
 mod rigid_error;
+mod rigid_orbits;
 pub mod rigid_response;
 pub mod rotor_forces;
 pub mod roundoff;

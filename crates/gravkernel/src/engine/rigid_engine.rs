@@ -7,12 +7,12 @@
 //! ([`GeneralisedNodes`]) instead of one mode.
 
 use super::rigid_error::CoefficientBars;
+use super::rigid_orbits::Orbit;
 use crate::detector::{GeneralisedNodes, RIGID_COORDINATES};
 use crate::error::{Error, Result};
 use crate::geometry::PointCloud;
 use crate::kernel::{self, YukawaLaw, LANES};
 use crate::limits::{Budget, MAX_DISTANCES};
-use crate::numerics::harmonics;
 use crate::numerics::resolution::Resolution;
 use crate::parallel::iter::*;
 use crate::setup::TestMassSetup;
@@ -34,6 +34,8 @@ pub struct TestMassEngine {
     pieces: Vec<GeneralisedNodes>,
     node_count: usize,
     clouds: Vec<PointCloud>,
+    /// Each rotor's parts in groups of congruent ones: the coefficients sum one per group.
+    orbits: Vec<Vec<Orbit>>,
     half_turn_symmetric: Vec<bool>,
     budget: Budget,
     law: Option<YukawaLaw>,
@@ -102,6 +104,16 @@ impl TestMassEngine {
             .iter()
             .map(|b| b.point_cloud(&resolution.body))
             .collect();
+        let orbits = setup
+            .bodies
+            .iter()
+            .map(|b| {
+                b.part_orbits(&resolution.body)
+                    .into_iter()
+                    .map(Orbit::new)
+                    .collect()
+            })
+            .collect();
         let half_turn_symmetric = setup
             .bodies
             .iter()
@@ -117,6 +129,7 @@ impl TestMassEngine {
             setup,
             resolution,
             clouds,
+            orbits,
             half_turn_symmetric,
             budget,
             law,
@@ -131,6 +144,21 @@ impl TestMassEngine {
     /// The resolution.
     pub fn resolution(&self) -> &Resolution {
         &self.resolution
+    }
+
+    /// Each rotor's groups of congruent parts.
+    pub(super) fn orbits(&self) -> &[Vec<Orbit>] {
+        &self.orbits
+    }
+
+    /// The test mass's coordinates, in pieces.
+    pub(super) fn pieces(&self) -> &[GeneralisedNodes] {
+        &self.pieces
+    }
+
+    /// The Yukawa law, if any.
+    pub(super) fn law(&self) -> Option<YukawaLaw> {
+        self.law
     }
 
     /// Names of the six coordinates, in order.
@@ -154,13 +182,14 @@ impl TestMassEngine {
             .collect()
     }
 
-    /// Estimated point-pair interactions of `distances` distances.
+    /// Estimated point-pair interactions of `distances` distances: one part of each group of
+    /// congruent parts over its angles.
     pub fn estimated_interactions(&self, distances: usize) -> f64 {
         let per: f64 = self
-            .computed_angles()
+            .orbits
             .iter()
-            .zip(&self.clouds)
-            .map(|(&m, c)| (c.len() * self.node_count * m) as f64)
+            .flatten()
+            .map(|o| (o.cloud.len() * self.node_count * self.orbit_angles(o)) as f64)
             .sum();
         per * distances as f64
     }
@@ -244,32 +273,19 @@ impl TestMassEngine {
         Ok(samples)
     }
 
-    /// Coefficients `[k][c][n]` of each rotor's six generalised forces over its own angle.
+    /// Coefficients `[k][c][n]` of each rotor's six generalised forces over its own angle,
+    /// summed over one part of each group of congruent parts
+    /// (docs/design.md#rigid-test-masses, "Congruent parts").
     pub fn coefficients_cancellable(
         &self,
         d0: f64,
         cancel: &AtomicBool,
     ) -> Result<Vec<Rigid<Vec<Complex64>>>> {
-        let computed = self.computed_angles();
-        self.samples_cancellable(d0, cancel)?
-            .iter()
-            .zip(computed)
-            .map(|(per_angle, m)| {
-                let mut out: Rigid<Vec<Complex64>> = Default::default();
-                for (c, o) in out.iter_mut().enumerate() {
-                    let series: Vec<f64> = per_angle.iter().map(|s| s[c]).collect();
-                    *o = harmonics::coefficients(&series)?;
-                    if 2 * m == per_angle.len() {
-                        // A rotor that maps onto itself under a half turn has no odd harmonics:
-                        // they are exact zeros, not the FFT's rounding of them.
-                        for v in o.iter_mut().skip(1).step_by(2) {
-                            *v = Complex64::new(0.0, 0.0);
-                        }
-                    }
-                }
-                Ok(out)
-            })
-            .collect()
+        Ok(self
+            .rotor_coefficients(d0, cancel)?
+            .into_iter()
+            .map(|r| r.coefficients)
+            .collect())
     }
 
     /// Round-off scale of rotor `k`'s six sums at `d0`, N (N m): G times the sum of the
@@ -331,11 +347,11 @@ impl TestMassEngine {
         let mut coefficients = Vec::with_capacity(distances.len());
         let mut errors = Vec::with_capacity(distances.len());
         for (i, &d0) in distances.iter().enumerate() {
-            let c = self.coefficients_cancellable(d0, cancel)?;
+            let rotors = self.rotor_coefficients(d0, cancel)?;
             if let Some(bars) = &bars {
-                errors.push(bars.at(self, d0, &c, cancel)?);
+                errors.push(bars.at(self, d0, &rotors, cancel)?);
             }
-            coefficients.push(c);
+            coefficients.push(rotors.into_iter().map(|r| r.coefficients).collect());
             if progress(i + 1, distances.len()).is_break() {
                 return Err(Error::Interrupted);
             }

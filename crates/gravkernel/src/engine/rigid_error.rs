@@ -7,7 +7,8 @@
 //!   the rule converges geometrically, is bounded by min(d1, SAFETY d1 max(r, 1 / MAX_GAIN));
 //! - aliasing: twice the largest same-parity coefficient among the last harmonics below
 //!   Nyquist (harmonic n aliases with N - n, of n's parity for even N, and a rotor's spectrum
-//!   decays beyond those);
+//!   decays beyond those), of each group of congruent parts times |P_n|, the size of its
+//!   copies' phase sum (`rigid_orbits`);
 //! - rounding: a few epsilon per level of the summation tree times the sum of the terms'
 //!   magnitudes.
 //!
@@ -15,14 +16,12 @@
 //! one step, which bounds the error of a rule converging at least twofold per step.
 
 use super::rigid_engine::{Rigid, TestMassEngine};
+use super::rigid_orbits::RotorCoefficients;
 use crate::error::Result;
 use crate::numerics::quadrature::AxisRule;
 use crate::numerics::resolution::{BodyRule, DetectorRule, Resolution};
 use num_complex::Complex64;
 use std::sync::atomic::AtomicBool;
-
-/// Harmonics below Nyquist whose size sets the aliasing part.
-const TAIL_HARMONICS: usize = 4;
 
 /// How many times the rate-based estimate d1 r the quadrature part takes.
 const SAFETY: f64 = 3.0;
@@ -159,7 +158,7 @@ impl CoefficientBars {
         &self,
         engine: &TestMassEngine,
         d0: f64,
-        base: &[Rigid<Vec<Complex64>>],
+        base: &[RotorCoefficients],
         cancel: &AtomicBool,
     ) -> Result<Vec<Rigid<Vec<f64>>>> {
         let at = |e: &TestMassEngine| e.coefficients_cancellable(d0, cancel);
@@ -169,19 +168,11 @@ impl CoefficientBars {
             .map(|[one, two]| Ok([at(one)?, at(two)?]))
             .collect::<Result<_>>()?;
         let roundoff = engine.roundoff(d0);
-        let angles = engine.resolution().angles;
         Ok((0..base.len())
             .map(|k| {
                 std::array::from_fn(|c| {
-                    let own = &base[k][c];
-                    let nyquist = angles / 2;
-                    let tail = |parity: usize| {
-                        (nyquist.saturating_sub(TAIL_HARMONICS).max(1)..=nyquist)
-                            .filter(|h| h % 2 == parity)
-                            .map(|h| own[h].norm())
-                            .fold(0.0, f64::max)
-                    };
-                    let tails = [tail(0), tail(1)];
+                    let own = &base[k].coefficients[c];
+                    let aliasing = &base[k].aliasing[c];
                     (0..own.len())
                         .map(|n| {
                             let zero = Complex64::new(0.0, 0.0);
@@ -197,7 +188,7 @@ impl CoefficientBars {
                                 .iter()
                                 .map(|[a, b]| quadrature_bound(own[n], a[k][c][n], b[k][c][n]))
                                 .sum();
-                            quadrature + 2.0 * tails[n % 2] + roundoff[k][c]
+                            quadrature + aliasing[n] + roundoff[k][c]
                         })
                         .collect()
                 })

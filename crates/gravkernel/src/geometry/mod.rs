@@ -10,6 +10,7 @@ pub mod body;
 pub mod cloud;
 pub mod cylinder;
 mod hole_overlap;
+mod part_orbits;
 pub mod prism;
 pub mod rod;
 mod sector;
@@ -18,6 +19,7 @@ pub use bar::Bar;
 pub use body::{Body, BodyShape, MAX_PARTS};
 pub use cloud::PointCloud;
 pub use cylinder::Hole;
+pub use part_orbits::PartOrbit;
 pub use prism::Cuboid;
 pub use rod::{rod_far_field_over_g, rod_field_over_g, RodFarField, SERIES_MAX_TERMS};
 
