@@ -97,3 +97,19 @@ def test_spectrum_runs_with_the_default_config() -> None:
 def test_response_options_without_rotor_frequency_are_refused(args: tuple[str, ...]) -> None:
     _refused(_cli("force", "--setup", str(LIGO), "--d0", str(LIGO_D0), *args), "--rotor-frequency")
     _refused(_cli("force", "--d0", "0.3", *args), "test-mass")
+
+
+def test_a_rotor_placed_absurdly_far_is_refused_naming_its_coordinate(tmp_path: Path) -> None:
+    """A rotor's axis at x = 1e300 m gave "the force ... is not finite", naming no key or range."""
+    huge = tmp_path / "huge.toml"
+    huge.write_text(LIGO.read_text().replace("x = 0.7227016921009989", "x = 1e300"))
+    _refused(_cli("force", "--setup", str(huge), "--d0", "1"), "bodies[0].x", "at most")
+
+
+def test_a_dumped_test_mass_setup_has_no_empty_bars_table(tmp_path: Path) -> None:
+    out = tmp_path / "dump.toml"
+    p = _cli("setup", "--setup", str(LIGO), "--dump", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    assert "bars" not in text.split("[detector]")[0], text[:200]
+    assert gravpy.load_setup(out) == gravpy.load_setup(LIGO)

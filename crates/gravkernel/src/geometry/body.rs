@@ -127,9 +127,18 @@ impl Body {
     /// As [`Body::validate_as`], stopping soon after `cancel` is set.
     pub fn validate_as_cancellable(&self, name: &str, cancel: &AtomicBool) -> Result<()> {
         let f = |field: &str| format!("{name}.{field}");
-        check_finite(&f("x"), self.x, "m")?;
-        check_finite(&f("y"), self.y, "m")?;
-        check_finite(&f("z"), self.z, "m")?;
+        for (field, value) in [("x", self.x), ("y", self.y), ("z", self.z)] {
+            check_finite(&f(field), value, "m")?;
+            // As far as d0 may be: beyond it the pair sums lose every digit (and overflow
+            // near 1e154 m, where r^2 does).
+            if value.abs() > crate::limits::MAX_D0 {
+                return Err(crate::Error::OutOfRange {
+                    field: f(field),
+                    value,
+                    allowed: format!("at most {:e} m in size", crate::limits::MAX_D0),
+                });
+            }
+        }
         check_finite(&f("phase_offset_deg"), self.phase_offset, "deg")?;
         match self.shape.kind() {
             Kind::Cylinder(cylinder) => cylinder.validate_as(name, cancel),

@@ -396,7 +396,10 @@ pub struct SetupSpec {
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub detector: DetectorSpec,
     /// the transmitter bars, bar 1 first: `[[bars]]` tables
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
     #[cfg_attr(feature = "schema", schemars(extend("x-unit" = "-")))]
     pub bars: Vec<BarSpec>,
     /// general rotors after the bars: `[[bodies]]` tables
