@@ -113,3 +113,20 @@ def test_a_dumped_test_mass_setup_has_no_empty_bars_table(tmp_path: Path) -> Non
     text = out.read_text()
     assert "bars" not in text.split("[detector]")[0], text[:200]
     assert gravpy.load_setup(out) == gravpy.load_setup(LIGO)
+
+
+def test_a_collision_names_both_clear_sides_for_a_rotor_offset_past_the_test_mass(tmp_path: Path) -> None:
+    """A rotor offset by y = -1 m collides for d0 in (0.7135, 1.2865) m; the message said only
+    "d0 must be greater than 1.286451 m", though every d0 below 0.7135 m is clear too."""
+    offset = tmp_path / "offset.toml"
+    offset.write_text(LIGO.read_text().replace("x = 0.7227016921009989", "x = 0.0\ny = -1.0"))
+    _refused(_cli("force", "--setup", str(offset), "--d0", "1"), "greater than 1.286451 m", "less than 0.713549 m")
+    _refused(_cli("force", "--setup", str(offset), "--d0", "0.72"), "less than 0.713549 m")
+    assert _cli("force", "--setup", str(offset), "--d0", "0.71", "--config", "CCW").returncode == 0
+    # A rotor that is never past the detector offers no second side.
+    from gravpy.errors import ClearanceError
+
+    beam = gravpy.paper_setup()
+    with pytest.raises(ClearanceError) as e:
+        gravpy.sweep(beam, [0.05], harmonics=[2])
+    assert "less than" not in str(e.value)

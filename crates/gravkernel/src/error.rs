@@ -37,7 +37,8 @@ pub enum Error {
     /// A transmitter body whose swept volume would intersect the detector (or another body).
     #[error(
         "{body} would hit {other} at d0 = {d0} m (clearance {clearance:.6} m over a full turn); \
-         d0 must be greater than {min_d0:.6} m"
+         d0 must be greater than {min_d0:.6} m{below}",
+        below = clear_below_text(*clear_below)
     )]
     Collision {
         /// Which body, e.g. `bars[0]`.
@@ -50,6 +51,9 @@ pub enum Error {
         clearance: f64,
         /// Smallest distance d0 that keeps the body clear, m.
         min_d0: f64,
+        /// Largest d0 below the collision at which the body is clear on the other side of the
+        /// detector (a body offset along -y by more than its reach), m; 0 when there is none.
+        clear_below: f64,
     },
     /// Two transmitter bodies whose swept volumes overlap.
     #[error(
@@ -135,6 +139,15 @@ pub(crate) fn check_positive(field: &str, value: f64, unit: &str) -> Result<()> 
             value,
             allowed: format!("finite and > 0 {unit}").trim_end().to_string(),
         })
+    }
+}
+
+/// The alternative a collision offers below it, if any.
+fn clear_below_text(clear_below: f64) -> String {
+    if clear_below > 0.0 {
+        format!(" or less than {clear_below:.6} m (the body then passes on the other side)")
+    } else {
+        String::new()
     }
 }
 

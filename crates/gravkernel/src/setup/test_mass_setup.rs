@@ -112,6 +112,20 @@ impl TestMassSetup {
         ey + (swept * swept - dx * dx).sqrt() - b.y
     }
 
+    /// Largest d0 at which rotor `k`, offset along -y past the test mass, clears it on the
+    /// other side (0 when no d0 > 0 does).
+    pub fn clear_below(&self, k: usize) -> f64 {
+        let b = &self.bodies[k];
+        let [ex, ey, ez] = self.test_mass.half_extents();
+        let (lo, hi) = b.z_extent();
+        let swept = b.swept_radius();
+        let dx = (b.x.abs() - ex).max(0.0);
+        if b.z + lo > ez || b.z + hi < -ez || dx > swept {
+            return 0.0;
+        }
+        (-ey - (swept * swept - dx * dx).sqrt() - b.y).max(0.0)
+    }
+
     /// Gap between rotor `k`'s swept cylinder and the test mass's bounding box at `d0`, m
     /// (negative: they overlap; infinite: the rotor passes above or below the box).
     pub fn clearance(&self, k: usize, d0: f64) -> f64 {
@@ -147,6 +161,7 @@ impl TestMassSetup {
                     d0,
                     clearance,
                     min_d0: self.min_distance(k).max(0.0),
+                    clear_below: self.clear_below(k),
                 });
             }
         }

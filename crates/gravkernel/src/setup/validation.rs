@@ -110,6 +110,22 @@ impl Setup {
         }
     }
 
+    /// Largest d0 at which rotor `index`, offset along -y past the detector, clears it on the
+    /// other side (0 when no d0 > 0 does).
+    pub fn clear_below(&self, index: usize) -> f64 {
+        if self.vertical_gap(index) > 0.0 {
+            return 0.0;
+        }
+        let [x, y_at_zero, _] = self.centre(index, 0.0);
+        let dx = (-x).max(x - self.detector.length).max(0.0);
+        let r = self.swept_radius(index);
+        if dx > r {
+            0.0
+        } else {
+            (-0.5 * self.detector.width - (r * r - dx * dx).sqrt() - y_at_zero).max(0.0)
+        }
+    }
+
     /// Checks that `d0` is finite and positive and that every bar clears the detector there.
     pub fn check_distance(&self, d0: f64) -> Result<()> {
         check_positive("d0", d0, "m")?;
@@ -129,6 +145,7 @@ impl Setup {
                     d0,
                     clearance,
                     min_d0: self.min_distance(i),
+                    clear_below: self.clear_below(i),
                 });
             }
         }
