@@ -135,3 +135,28 @@ fn copies_between_steps_stay_within_the_bar() {
     // The case does test aliasing: 16 angles are visibly off on some large harmonic.
     assert!(aliased > 1e-6, "largest relative error {aliased:e}");
 }
+
+/// A rotor whose parts have no copies (LIGO's five cylinders at five different radii) is summed
+/// as a whole, as before the groups: its coefficients are the FFT of its samples bit for bit.
+#[test]
+fn a_rotor_without_copies_is_summed_whole_bit_for_bit() {
+    let mut setup = setup_file("ligo-ncal.toml");
+    if let BodyShape::Parts(parts) = &mut setup.bodies[0].shape {
+        for (i, p) in parts.iter_mut().enumerate() {
+            let scale = 1.0 + 0.01 * i as f64;
+            p.x *= scale;
+            p.y *= scale;
+        }
+    }
+    let engine = TestMassEngine::new(setup, Resolution::test_mass()).unwrap();
+    let cancel = AtomicBool::new(false);
+    let grouped = engine.coefficients_cancellable(LIGO_D0, &cancel).unwrap();
+    let whole = engine.samples_cancellable(LIGO_D0, &cancel).unwrap();
+    for (c, coordinate) in grouped[0].iter().enumerate() {
+        let series: Vec<f64> = whole[0].iter().map(|s| s[c]).collect();
+        assert_eq!(
+            coordinate,
+            &gravkernel::numerics::harmonics::coefficients(&series).unwrap()
+        );
+    }
+}

@@ -25,8 +25,10 @@ pub struct PartOrbit {
 
 impl Body {
     /// The body's parts grouped into [`PartOrbit`]s; a body without parts is one group of
-    /// one. The groups' clouds and turns together are the body: every part is in exactly
-    /// one group.
+    /// one. The parts that have no copy are gathered into one group of one, their clouds in
+    /// the parts' order (so a rotor without copies is its own [`Body::point_cloud`], summed
+    /// and bounded as a whole); it comes first. The groups' clouds and turns together are
+    /// the body: every part is in exactly one group.
     pub fn part_orbits(&self, rule: &BodyRule) -> Vec<PartOrbit> {
         let BodyShape::Parts(parts) = &self.shape else {
             return vec![PartOrbit {
@@ -37,6 +39,7 @@ impl Body {
         let scale = self.swept_radius().max(f64::MIN_POSITIVE);
         let mut grouped = vec![false; parts.len()];
         let mut orbits = Vec::new();
+        let mut singles = Vec::new();
         for (i, first) in parts.iter().enumerate() {
             if grouped[i] {
                 continue;
@@ -57,7 +60,27 @@ impl Body {
             first
                 .point_cloud(rule)
                 .place_into(first.phase_offset, centre, &mut cloud);
-            orbits.push(PartOrbit { cloud, turns });
+            if turns.len() == 1 {
+                singles.push(cloud);
+            } else {
+                orbits.push(PartOrbit { cloud, turns });
+            }
+        }
+        if !singles.is_empty() {
+            let mut cloud = PointCloud::default();
+            for single in singles {
+                cloud.x.extend_from_slice(&single.x);
+                cloud.y.extend_from_slice(&single.y);
+                cloud.z.extend_from_slice(&single.z);
+                cloud.m.extend_from_slice(&single.m);
+            }
+            orbits.insert(
+                0,
+                PartOrbit {
+                    cloud,
+                    turns: vec![0.0],
+                },
+            );
         }
         orbits
     }
@@ -172,13 +195,24 @@ mod tests {
         let mut other = cylinder_at(-0.06, 0.0, 0.0, vec![]);
         other.z = 0.01;
         let body = rotor(vec![cylinder_at(0.06, 0.0, 0.0, vec![]), other]);
-        assert_eq!(body.part_orbits(&BodyRule::default()).len(), 2);
-        // A different radius.
+        let orbits = body.part_orbits(&BodyRule::default());
+        // Parts without copies are one group: the whole rotor, point for point.
+        assert_eq!(orbits.len(), 1);
+        assert_eq!(orbits[0].turns, vec![0.0]);
+        assert_eq!(orbits[0].cloud, body.point_cloud(&BodyRule::default()));
+        // A different radius; a pair beside them is its own group, after the single.
         let body = rotor(vec![
             cylinder_at(0.06, 0.0, 0.0, vec![]),
             cylinder_at(-0.07, 0.0, 0.0, vec![]),
+            cylinder_at(0.0, 0.1, 0.0, vec![]),
+            cylinder_at(0.0, -0.1, 0.0, vec![]),
         ]);
-        assert_eq!(body.part_orbits(&BodyRule::default()).len(), 2);
+        let orbits = body.part_orbits(&BodyRule::default());
+        assert_eq!(orbits.len(), 2);
+        assert_eq!(orbits[0].turns, vec![0.0]);
+        assert_eq!(orbits[1].turns.len(), 2);
+        let points: usize = orbits.iter().map(|o| o.cloud.len() * o.turns.len()).sum();
+        assert_eq!(points, body.point_cloud(&BodyRule::default()).len());
     }
 
     #[test]
@@ -211,9 +245,10 @@ mod tests {
             assert!((turned.x[i] - copy.x[i]).abs() < 1e-15);
             assert!((turned.y[i] - copy.y[i]).abs() < 1e-15);
         }
-        // Moved but not turned about its own axis: two orbits.
+        // Moved but not turned about its own axis: no copies.
         let body = rotor(vec![holed(0.06, 0.0), holed(-0.06, 0.0)]);
-        assert_eq!(body.part_orbits(&BodyRule::default()).len(), 2);
+        let orbits = body.part_orbits(&BodyRule::default());
+        assert_eq!((orbits.len(), orbits[0].turns.len()), (1, 1));
         // Sectors on the axis, half a turn apart (Virgo's rotor): one orbit.
         let orbits = rotor(vec![sector(0.0), sector(pi)]).part_orbits(&BodyRule::default());
         assert_eq!(orbits.len(), 1);
