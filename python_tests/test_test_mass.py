@@ -87,14 +87,20 @@ def _random_setup(rng: np.random.Generator) -> tuple[TestMassSetup, float]:
         tm = TestMass("sphere", mass, radius=float(rng.uniform(0.05, 0.2)))
     parts: list[Cylinder | Sector | PointBody] = []
     for _ in range(int(rng.integers(1, 4))):
-        angle = float(rng.uniform(0, 360))
-        radius = float(rng.uniform(0.03, 0.15))
-        x, y = radius * math.cos(math.radians(angle)), radius * math.sin(math.radians(angle))
-        if rng.random() < 0.5:
-            parts.append(Cylinder(radius=float(rng.uniform(0.005, 0.02)), height=float(rng.uniform(0.01, 0.06)),
-                                  density=19000.0, x=x, y=y))
-        else:
-            parts.append(PointBody((0.0,), (0.0,), (0.0,), (float(rng.uniform(0.1, 2.0)),), x=x, y=y))
+        while True:
+            angle = float(rng.uniform(0, 360))
+            radius = float(rng.uniform(0.03, 0.15))
+            x, y = radius * math.cos(math.radians(angle)), radius * math.sin(math.radians(angle))
+            if rng.random() < 0.5:
+                part: Cylinder | PointBody = Cylinder(radius=float(rng.uniform(0.005, 0.02)),
+                                                      height=float(rng.uniform(0.01, 0.06)), density=19000.0, x=x, y=y)
+            else:
+                part = PointBody((0.0,), (0.0,), (0.0,), (float(rng.uniform(0.1, 2.0)),), x=x, y=y)
+            # Parts may not share volume (gravpy refuses it): draw again until this one is
+            # clear of the cylinders before it (2 cm is the largest radius).
+            if all(math.hypot(x - p.x, y - p.y) > 0.04 for p in parts):
+                break
+        parts.append(part)
     z = float(rng.uniform(-0.3, 0.3))
     setup = TestMassSetup(tm, (Rotor(parts=tuple(parts), x=float(rng.uniform(-0.5, 0.5)), z=z),))
     # Gaps from near contact (1 cm) to far (2 m), log-uniform.

@@ -130,3 +130,13 @@ def test_a_collision_names_both_clear_sides_for_a_rotor_offset_past_the_test_mas
     with pytest.raises(ClearanceError) as e:
         gravpy.sweep(beam, [0.05], harmonics=[2])
     assert "less than" not in str(e.value)
+
+
+def test_overlapping_parts_are_refused_naming_the_later_one(tmp_path: Path) -> None:
+    """Two cylinders of one rotor that share volume counted its mass twice, silently."""
+    text = LIGO.read_text()
+    overlapping = tmp_path / "overlap.toml"
+    # The second quadrupole cylinder moved onto the first, 1 cm beside it.
+    overlapping.write_text(text.replace("x = -0.06033", "x = 0.07033", 1))
+    _refused(_cli("force", "--setup", str(overlapping), "--d0", str(LIGO_D0)), "bodies[0].parts[1]", "overlaps",
+             "bodies[0].parts[0]")

@@ -163,7 +163,7 @@ impl Body {
                     }
                     part.validate_as_cancellable(&part_name, cancel)?;
                 }
-                Ok(())
+                super::part_overlap::check_parts_apart(parts, name, cancel)
             }
         }
     }

@@ -11,6 +11,7 @@ pub mod cloud;
 pub mod cylinder;
 mod hole_overlap;
 mod part_orbits;
+mod part_overlap;
 pub mod prism;
 pub mod rod;
 mod sector;
