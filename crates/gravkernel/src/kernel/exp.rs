@@ -1,20 +1,30 @@
-//! e^(-x) for x >= 0 in plain arithmetic, the algorithm the SIMD paths run lane by lane
-//! (docs/design.md#yukawa-interaction).
+//! e^(-x) for x >= 0: the scalar function of the portable paths and the constants of the
+//! vector exponentials in `x86_yukawa` (docs/design.md#yukawa-interaction).
 //!
-//! Range reduction -x = n ln 2 - u with n = round(-x / ln 2) and |u| <= ln 2 / 2 (Cody and
-//! Waite: ln 2 in two parts, the first with trailing zeros so that n ln2_hi is exact), then
-//! e^(-u) from its Taylor series to degree 13 (the first omitted term, u^14 / 14! < 5e-18, is
-//! far below half an ulp of e^(-u) >= 0.7) and the scaling by 2^n. The result is within 3 ulp
-//! of `f64::exp(-x)` for 0 <= x <= [`EXP_UNDERFLOW`]. Beyond it e^(-x) < 3.3e-308 would be
-//! subnormal: this function returns exactly 0 there, the AVX-512 path (whose `vscalefpd`
-//! scales without building the exponent) the subnormal or 0, and every path exactly 0 from
-//! [`EXP_ZERO`] on, for x = inf and for NaN, so a far pair adds nothing and never a NaN.
+//! Scalar ([`exp_neg`]): range reduction -x = n ln 2 - u with n = round(-x / ln 2) and
+//! |u| <= ln 2 / 2 (Cody and Waite: ln 2 in two parts, the first with trailing zeros so that
+//! n ln2_hi is exact), e^(-u) from the degree-11 minimax polynomial [`EXP_NEG_MINIMAX`] and
+//! the scaling by 2^n built in the exponent bits. It needs no fused multiply-add, which the
+//! baseline x86-64 build of the portable path lacks.
+//!
+//! The vector paths reduce in base 2 instead: e^(-x) = 2^(-y/N), y = x N / ln 2, N = 16 on
+//! AVX-512 (a 16-entry table of 2^(j/16)) and 1 on AVX2, with n = round(y) and s = y - n
+//! exact (Sterbenz), so the reduction costs three additions and no multiplication; the Yukawa
+//! loops compute y from r directly with y's scale folded into 1/lambda (y is then rounded
+//! like x itself would be).
+//!
+//! Measured against `f64::exp(-x)` over 0 <= x <= [`EXP_UNDERFLOW`] (test
+//! `exp_max_ulp_error_over_the_whole_range`): scalar within 1 ulp, AVX2 and AVX-512 within
+//! 1 ulp. Beyond it e^(-x) < 3.3e-308 would be subnormal: every path returns exactly 0 there
+//! (so also from [`EXP_ZERO`] on), for x = inf and for NaN, so a far pair adds nothing and
+//! never a NaN.
 
-/// Largest x for which [`exp_neg`] returns a normal number; above it, 0 (the SIMD paths
-/// may return the subnormal e^(-x) up to [`EXP_ZERO`]).
+/// Largest x for which [`exp_neg`] and the vector exponentials return a normal number; above
+/// it, exactly 0.
 pub const EXP_UNDERFLOW: f64 = 708.0;
 
-/// From this x on every path returns exactly 0.
+/// From this x on every path returns exactly 0 (e^(-746) is below half the smallest
+/// subnormal).
 pub const EXP_ZERO: f64 = 746.0;
 
 /// 1.5 2^52: adding it rounds a double below 2^51 in size to an integer held in the low bits
@@ -23,26 +33,61 @@ pub(super) const SHIFTER: f64 = 6_755_399_441_055_744.0;
 
 /// ln 2 to 32 significant bits, 0.693147180369123816490 (fdlibm's ln2_hi: n ln2_hi is exact
 /// for |n| < 2^20).
-pub(super) const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
 /// ln 2 - LN2_HI, 1.90821492927058770002e-10 (fdlibm's ln2_lo).
-pub(super) const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 
-/// Taylor coefficients (-1)^k / k! of e^(-u), highest degree first (for Horner's scheme): the
-/// reduced argument is u = x + n ln 2 and e^(-x) = 2^n e^(-u), so no negation is needed.
-pub(super) const EXP_NEG_TAYLOR: [f64; 14] = [
-    -1.0 / 6_227_020_800.0,
-    1.0 / 479_001_600.0,
-    -1.0 / 39_916_800.0,
-    1.0 / 3_628_800.0,
-    -1.0 / 362_880.0,
-    1.0 / 40_320.0,
-    -1.0 / 5_040.0,
-    1.0 / 720.0,
-    -1.0 / 120.0,
-    1.0 / 24.0,
-    -1.0 / 6.0,
-    0.5,
+/// log2(e) - `LOG2_E` (mpmath at 50 digits): with it the vector exponentials' own entry
+/// points take y = x log2(e) to about 2^-100 (the Yukawa loops need not, see the module docs).
+pub(super) const LOG2_E_LO: f64 = 2.035_527_374_093_103_3e-17;
+
+// The polynomials below are minimax in relative error (Remez exchange in mpmath at 60 digits
+// on the interval widened by 1e-6), their coefficients rounded to doubles; the rounded
+// polynomial's relative error, measured on 20001 points, is quoted with each. Highest degree
+// first, for Horner's scheme.
+
+/// e^(-u), |u| <= ln 2 / 2, degree 11: relative error 2.3e-17 (0.2 ulp).
+pub(super) const EXP_NEG_MINIMAX: [f64; 12] = [
+    -2.499_430_390_721_266_2e-8,
+    2.763_229_344_775_596e-7,
+    -2.755_762_253_475_153e-6,
+    2.480_148_652_097_213_2e-5,
+    -1.984_126_943_267_383_3e-4,
+    1.388_888_895_122_441_2e-3,
+    -8.333_333_333_559_274e-3,
+    4.166_666_666_649_277e-2,
+    -0.166_666_666_666_661_7,
+    0.500_000_000_000_001_8,
     -1.0,
+    1.0,
+];
+
+/// 2^(-s), |s| <= 1/2, degree 11 (the AVX2 exponential): relative error 3.4e-17 (0.3 ulp).
+pub(super) const EXP2_NEG: [f64; 12] = [
+    -4.435_280_771_132_784_7e-10,
+    7.074_105_669_330_91e-9,
+    -1.017_819_803_476_130_8e-7,
+    1.321_543_308_935_200_5e-6,
+    -1.525_273_348_995_665_1e-5,
+    1.540_353_046_251_508_3e-4,
+    -1.333_355_814_678_995_5e-3,
+    9.618_129_107_588_335e-3,
+    -5.550_410_866_481_992_5e-2,
+    0.240_226_506_959_101_55,
+    // The minimax value rounds to ln 2 itself.
+    -std::f64::consts::LN_2,
+    1.0,
+];
+
+/// 2^(-s/16), |s| <= 1/2, degree 6 (the AVX-512 exponential): relative error 7.8e-18
+/// (0.07 ulp). A degree-5 polynomial would be 4.5e-15 (40 ulp).
+pub(super) const EXP2_NEG_SIXTEENTHS: [f64; 7] = [
+    9.181_084_956_983_258e-12,
+    -1.271_612_053_710_940_4e-9,
+    1.467_610_033_133_291_7e-7,
+    -1.355_080_777_639_024_7e-5,
+    9.383_847_928_089_782e-4,
+    -4.332_169_878_499_668e-2,
     1.0,
 ];
 
@@ -58,8 +103,8 @@ pub fn exp_neg(x: f64) -> f64 {
     let t = SHIFTER - clamped * std::f64::consts::LOG2_E;
     let n = t - SHIFTER;
     let u = (clamped + n * LN2_HI) + n * LN2_LO;
-    let mut p = EXP_NEG_TAYLOR[0];
-    for c in &EXP_NEG_TAYLOR[1..] {
+    let mut p = EXP_NEG_MINIMAX[0];
+    for c in &EXP_NEG_MINIMAX[1..] {
         p = p * u + c;
     }
     // n + 1023 in [2, 1023] in the exponent field is 2^n, a normal number.

@@ -39,18 +39,7 @@ pub(super) fn avx2(nodes: &PackedNodes, src: &Sources<'_>) -> Option<f64> {
 unsafe fn modal_sum_avx512(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
     let mut total = 0.0;
     for c in 0..nodes.chunks() {
-        let o = c * LANES;
-        // SAFETY: o + LANES <= padded length of every node array.
-        let (nx, ny, nz, px, py, pz) = unsafe {
-            (
-                _mm512_loadu_pd(nodes.x.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.y.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.z.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.px.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.py.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.pz.as_ptr().add(o)),
-            )
-        };
+        let [nx, ny, nz, px, py, pz] = node_block_avx512(nodes, c);
         let mut acc = _mm512_setzero_pd();
         for e in 0..src.m.len() {
             let dx = _mm512_sub_pd(_mm512_set1_pd(src.x[e]), nx);
@@ -61,10 +50,7 @@ unsafe fn modal_sum_avx512(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
             let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
             acc = _mm512_fmadd_pd(s, dot, acc);
         }
-        let mut lanes = [0.0f64; LANES];
-        // SAFETY: `lanes` holds exactly 8 f64.
-        unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), acc) };
-        total += reduce_lanes(lanes);
+        total += reduce_avx512(acc);
     }
     total
 }
@@ -75,15 +61,8 @@ unsafe fn modal_sum_avx2(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
     let mut total = 0.0;
     let one = _mm256_set1_pd(1.0);
     for c in 0..nodes.chunks() {
-        let o = c * LANES;
-        let load = |v: &[f64], k: usize| {
-            // SAFETY: o + k + 4 <= padded length (k is 0 or 4).
-            unsafe { _mm256_loadu_pd(v.as_ptr().add(o + k)) }
-        };
-        let (nx0, ny0, nz0) = (load(&nodes.x, 0), load(&nodes.y, 0), load(&nodes.z, 0));
-        let (nx1, ny1, nz1) = (load(&nodes.x, 4), load(&nodes.y, 4), load(&nodes.z, 4));
-        let (px0, py0, pz0) = (load(&nodes.px, 0), load(&nodes.py, 0), load(&nodes.pz, 0));
-        let (px1, py1, pz1) = (load(&nodes.px, 4), load(&nodes.py, 4), load(&nodes.pz, 4));
+        let [nx0, ny0, nz0, px0, py0, pz0] = node_half_block_avx2(nodes, c, 0);
+        let [nx1, ny1, nz1, px1, py1, pz1] = node_half_block_avx2(nodes, c, 4);
         let mut acc0 = _mm256_setzero_pd();
         let mut acc1 = _mm256_setzero_pd();
         for e in 0..src.m.len() {
@@ -105,15 +84,80 @@ unsafe fn modal_sum_avx2(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
             acc0 = _mm256_fmadd_pd(s0, d0, acc0);
             acc1 = _mm256_fmadd_pd(s1, d1, acc1);
         }
-        let mut lanes = [0.0f64; LANES];
-        // SAFETY: `lanes` holds exactly 8 f64.
-        unsafe {
-            _mm256_storeu_pd(lanes.as_mut_ptr(), acc0);
-            _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc1);
-        }
-        total += reduce_lanes(lanes);
+        total += reduce_avx2(acc0, acc1);
     }
     total
+}
+
+/// One block of nodes, `c`-th of [`LANES`]: x, y, z, px, py, pz on 8 lanes (the prologue of
+/// every AVX-512F modal loop).
+#[target_feature(enable = "avx512f")]
+#[inline]
+pub(super) fn node_block_avx512(nodes: &PackedNodes, c: usize) -> [__m512d; 6] {
+    let r = c * LANES..(c + 1) * LANES;
+    let v = [
+        &nodes.x, &nodes.y, &nodes.z, &nodes.px, &nodes.py, &nodes.pz,
+    ]
+    .map(|v| &v[r.clone()]);
+    // SAFETY: each slice holds exactly 8 f64.
+    unsafe {
+        [
+            _mm512_loadu_pd(v[0].as_ptr()),
+            _mm512_loadu_pd(v[1].as_ptr()),
+            _mm512_loadu_pd(v[2].as_ptr()),
+            _mm512_loadu_pd(v[3].as_ptr()),
+            _mm512_loadu_pd(v[4].as_ptr()),
+            _mm512_loadu_pd(v[5].as_ptr()),
+        ]
+    }
+}
+
+/// Half `k` (0 or 4) of the `c`-th block of nodes on 4 lanes: x, y, z, px, py, pz (the
+/// prologue of every AVX2 modal loop).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn node_half_block_avx2(nodes: &PackedNodes, c: usize, k: usize) -> [__m256d; 6] {
+    let r = c * LANES + k..c * LANES + k + 4;
+    let v = [
+        &nodes.x, &nodes.y, &nodes.z, &nodes.px, &nodes.py, &nodes.pz,
+    ]
+    .map(|v| &v[r.clone()]);
+    // SAFETY: each slice holds exactly 4 f64.
+    unsafe {
+        [
+            _mm256_loadu_pd(v[0].as_ptr()),
+            _mm256_loadu_pd(v[1].as_ptr()),
+            _mm256_loadu_pd(v[2].as_ptr()),
+            _mm256_loadu_pd(v[3].as_ptr()),
+            _mm256_loadu_pd(v[4].as_ptr()),
+            _mm256_loadu_pd(v[5].as_ptr()),
+        ]
+    }
+}
+
+/// The block's 8 lane sums added in the fixed order of [`reduce_lanes`] (the epilogue of
+/// every AVX-512F modal loop).
+#[target_feature(enable = "avx512f")]
+#[inline]
+pub(super) fn reduce_avx512(acc: __m512d) -> f64 {
+    let mut lanes = [0.0f64; LANES];
+    // SAFETY: `lanes` holds exactly 8 f64.
+    unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), acc) };
+    reduce_lanes(lanes)
+}
+
+/// Lanes 0-3 from `low`, 4-7 from `high`, added in the fixed order of [`reduce_lanes`] (the
+/// epilogue of every AVX2 modal loop).
+#[target_feature(enable = "avx")]
+#[inline]
+pub(super) fn reduce_avx2(low: __m256d, high: __m256d) -> f64 {
+    let mut lanes = [0.0f64; LANES];
+    // SAFETY: `lanes` holds exactly 8 f64.
+    unsafe {
+        _mm256_storeu_pd(lanes.as_mut_ptr(), low);
+        _mm256_storeu_pd(lanes.as_mut_ptr().add(4), high);
+    }
+    reduce_lanes(lanes)
 }
 
 /// m r^-3 from r^2 and m on 8 lanes: y0 = `vrsqrt14pd`(r^2), e = 1 - r^2 y0^2, and

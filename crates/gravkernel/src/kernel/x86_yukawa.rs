@@ -1,15 +1,27 @@
 //! The x86-64 SIMD paths of the Yukawa sum (AVX-512F and AVX2 + FMA), with e^(-x) computed on
-//! the vector lanes by the algorithm of `exp` (range reduction, degree-13 Taylor series, 2^n
-//! from the exponent bits; docs/design.md#yukawa-interaction).
+//! the vector lanes as 2^(-y/N) (`exp`; docs/design.md#yukawa-interaction).
+//!
+//! Each block of nodes takes the sources in passes of [`PASS`]: the first computes the
+//! geometry of every pair (r^-3 as the Newton loop does, y = r N / (lambda ln 2) and
+//! w = r^-3 p . d) into a buffer, the second the exponential and the factor. One loop doing
+//! both ran at 26 % of the Newton loop's pairs/s: a pair's chain of dependent operations,
+//! about 100 cycles from the loads to the sum, kept too many operations waiting for the
+//! out-of-order window to overlap enough pairs, whatever the operation count (docs/design.md
+//! has the measurements). Split, each pass's chain is short and the passes fill the vector
+//! pipes.
 //!
 //! With `x86`, the only modules of gravkernel allowed `unsafe` code: the `#[target_feature]`
 //! functions and the unaligned vector loads and stores they make.
 #![allow(unsafe_code)]
 
-use super::exp::{EXP_NEG_TAYLOR, EXP_UNDERFLOW, EXP_ZERO, LN2_HI, LN2_LO, SHIFTER};
-use super::packed::{reduce_lanes, PackedNodes, Sources, LANES};
+use super::exp::{EXP2_NEG, EXP2_NEG_SIXTEENTHS, EXP_UNDERFLOW, LOG2_E_LO, SHIFTER};
+use super::packed::{PackedNodes, Sources};
+use super::x86::{
+    node_block_avx512, node_half_block_avx2, reduce_avx2, reduce_avx512, scaled_inv_r3_avx512,
+};
 use super::yukawa::YukawaLaw;
 use std::arch::x86_64::*;
+use std::f64::consts::{LN_2, LOG2_E};
 
 /// The AVX-512F Yukawa sum, or `None` when this CPU lacks AVX-512F.
 pub(super) fn avx512_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> Option<f64> {
@@ -31,67 +43,31 @@ pub(super) fn avx2_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw
     }
 }
 
-/// e^(-x) on 4 lanes, x >= 0; 0 where x > [`EXP_UNDERFLOW`] or x is NaN.
-#[inline]
-#[target_feature(enable = "avx2,fma")]
-fn exp_neg_avx2(x: __m256d) -> __m256d {
-    let far = _mm256_cmp_pd::<_CMP_NLE_UQ>(x, _mm256_set1_pd(EXP_UNDERFLOW));
-    // min returns its second operand for a NaN x: the far branch, masked below.
-    let clamped = _mm256_min_pd(x, _mm256_set1_pd(EXP_UNDERFLOW));
-    let shifter = _mm256_set1_pd(SHIFTER);
-    let t = _mm256_fnmadd_pd(clamped, _mm256_set1_pd(std::f64::consts::LOG2_E), shifter);
-    let n = _mm256_sub_pd(t, shifter);
-    let u = _mm256_fmadd_pd(n, _mm256_set1_pd(LN2_HI), clamped);
-    let u = _mm256_fmadd_pd(n, _mm256_set1_pd(LN2_LO), u);
-    let mut p = _mm256_set1_pd(EXP_NEG_TAYLOR[0]);
-    for c in &EXP_NEG_TAYLOR[1..] {
-        p = _mm256_fmadd_pd(p, u, _mm256_set1_pd(*c));
-    }
-    // The low bits of t hold n (two's complement); n + 1023 in [2, 1023] shifted into the
-    // exponent field is 2^n.
-    let bits = _mm256_add_epi64(_mm256_castpd_si256(t), _mm256_set1_epi64x(1023));
-    let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(bits));
-    _mm256_andnot_pd(far, _mm256_mul_pd(p, scale))
+/// Sources per pass: the buffer of y and w (2 x 64 vectors, 8 kB on AVX-512) stays in the L1
+/// cache; 32 and 128 ran as fast.
+const PASS: usize = 64;
+
+/// The law's per-source scalars, made once per call: m newton, m alpha and m alpha ln 2 / N,
+/// so that factor = m newton + e^(-x) (m alpha + m alpha ln 2 / N y) costs two FMAs.
+struct SourceLaw {
+    newton: Vec<f64>,
+    alpha: Vec<f64>,
+    slope: Vec<f64>,
 }
 
-/// e^(-x) on 8 lanes, x >= 0, with fewer vector operations than [`exp_neg_avx2`] (the loop
-/// is bound by them): n = round(-16 x / ln 2) = 16 k + j, u = x + n ln 2 / 16 (|u| <= ln 2 /
-/// 32), e^(-x) = 2^k 2^(j/16) e^(-u) with 2^(j/16) from a 16-entry table in two registers
-/// (`vpermt2pd`, indexed by the low bits of the shifted sum), e^(-u) by its Taylor series to
-/// degree 7 (the first omitted term, u^8 / 8! < 1.3e-18, is far below half an ulp) and 2^k by
-/// `vscalefpd`, which underflows gracefully; the clamp to [`EXP_ZERO`] guards the far lanes
-/// (and a NaN, which min replaces by its second operand).
-#[inline]
-#[target_feature(enable = "avx512f")]
-fn exp_neg_avx512(x: __m512d) -> __m512d {
-    let clamped = _mm512_min_pd(x, _mm512_set1_pd(EXP_ZERO));
-    let shifter = _mm512_set1_pd(SHIFTER);
-    let sixteen_log2_e = _mm512_set1_pd(16.0 * std::f64::consts::LOG2_E);
-    let t = _mm512_fnmadd_pd(clamped, sixteen_log2_e, shifter);
-    let n = _mm512_sub_pd(t, shifter);
-    // ln2_hi / 16 keeps ln2_hi's trailing zeros: n ln2_hi / 16 is exact for |n| < 2^15.
-    let u = _mm512_fmadd_pd(n, _mm512_set1_pd(LN2_HI / 16.0), clamped);
-    let u = _mm512_fmadd_pd(n, _mm512_set1_pd(LN2_LO / 16.0), u);
-    let degree = EXP_NEG_TAYLOR.len() - 8;
-    let mut p = _mm512_set1_pd(EXP_NEG_TAYLOR[degree]);
-    for c in &EXP_NEG_TAYLOR[degree + 1..] {
-        p = _mm512_fmadd_pd(p, u, _mm512_set1_pd(*c));
+impl SourceLaw {
+    fn new(src: &Sources<'_>, law: YukawaLaw, per_octave: f64) -> Self {
+        let scaled = |k: f64| src.m.iter().map(|m| m * k).collect();
+        Self {
+            newton: scaled(law.newton),
+            alpha: scaled(law.alpha),
+            slope: scaled(law.alpha * LN_2 / per_octave),
+        }
     }
-    // SAFETY: both arrays hold 8 f64.
-    let (low, high) = unsafe {
-        (
-            _mm512_loadu_pd(TWO_TO_J_SIXTEENTHS.as_ptr()),
-            _mm512_loadu_pd(TWO_TO_J_SIXTEENTHS.as_ptr().add(8)),
-        )
-    };
-    let fraction = _mm512_permutex2var_pd(low, _mm512_castpd_si512(t), high);
-    // floor(n / 16) = k for n = 16 k + j, 0 <= j < 16.
-    let k = _mm512_mul_pd(n, _mm512_set1_pd(1.0 / 16.0));
-    _mm512_scalef_pd(_mm512_mul_pd(p, fraction), k)
 }
 
-/// 2^(j/16), j = 0..16, correctly rounded (the exponential's table on the AVX-512 path).
-static TWO_TO_J_SIXTEENTHS: [f64; 16] = [
+/// 2^(j/16), j = 0..16, correctly rounded (the AVX-512 exponential's table).
+const TWO_TO_J_SIXTEENTHS: [f64; 16] = [
     1.0,
     1.044_273_782_427_413_8,
     1.090_507_732_665_257_7,
@@ -110,132 +86,229 @@ static TWO_TO_J_SIXTEENTHS: [f64; 16] = [
     1.915_206_561_397_147_4,
 ];
 
-/// e^(-x) on 4 lanes through the AVX2 path, for the tests of the vector exponential.
+/// The bits of 2^(j/16) less j 2^48: adding the shifted sum t 2^48, which brings
+/// (16 k + j) 2^48 (mod 2^64), then gives 2^(j/16) with k added to its exponent.
+static SIXTEENTHS_BITS: [u64; 16] = {
+    let mut bits = [0u64; 16];
+    let mut j = 0;
+    while j < 16 {
+        bits[j] = TWO_TO_J_SIXTEENTHS[j]
+            .to_bits()
+            .wrapping_sub((j as u64) << 48);
+        j += 1;
+    }
+    bits
+};
+
+/// 2^(-y/16) on 8 lanes from t = [`SHIFTER`] - y (whose low bits hold -n, n = round(y)) and
+/// s = y - n, |s| <= 1/2: 2^(-n/16) = 2^(-k) 2^(j/16) for -n = 16 k' + j, the fraction from
+/// the table in two registers (`vpermt2q`, indexed by t's low 4 bits), 2^(k') added to its
+/// exponent as an integer (a normal result, since `near` masks every lane whose k' would pass
+/// -1022), times the degree-6 polynomial 2^(-s/16). Lanes outside `near` are exactly 0.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
+    let mut p = _mm512_set1_pd(EXP2_NEG_SIXTEENTHS[0]);
+    for c in &EXP2_NEG_SIXTEENTHS[1..] {
+        p = _mm512_fmadd_pd(p, s, _mm512_set1_pd(*c));
+    }
+    // SAFETY: the table holds 16 u64.
+    let (low, high) = unsafe {
+        (
+            _mm512_loadu_si512(SIXTEENTHS_BITS.as_ptr().cast()),
+            _mm512_loadu_si512(SIXTEENTHS_BITS.as_ptr().add(8).cast()),
+        )
+    };
+    let bits = _mm512_castpd_si512(t);
+    let fraction = _mm512_permutex2var_epi64(low, bits, high);
+    let scale = _mm512_add_epi64(fraction, _mm512_slli_epi64::<48>(bits));
+    _mm512_maskz_mul_pd(near, p, _mm512_castsi512_pd(scale))
+}
+
+/// 2^(-y) on 4 lanes from t = [`SHIFTER`] - y and s = y - round(y): 2^(-n) from the
+/// exponent bits (normal where `near` is set, 0 elsewhere) times the degree-11 polynomial.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn exp2_avx2(t: __m256d, s: __m256d, near: __m256d) -> __m256d {
+    let mut p = _mm256_set1_pd(EXP2_NEG[0]);
+    for c in &EXP2_NEG[1..] {
+        p = _mm256_fmadd_pd(p, s, _mm256_set1_pd(*c));
+    }
+    // t's low bits hold -n (two's complement), -n in [-1022, 0] where `near`: shifted into
+    // the exponent field of 1.0 it makes 2^(-n).
+    let one = _mm256_castpd_si256(_mm256_set1_pd(1.0));
+    let bits = _mm256_slli_epi64::<52>(_mm256_castpd_si256(t));
+    let scale = _mm256_castsi256_pd(_mm256_add_epi64(bits, one));
+    _mm256_and_pd(near, _mm256_mul_pd(p, scale))
+}
+
+/// e^(-x) on 8 lanes through the AVX-512F exponential, y = 16 x log2(e) taken to about
+/// 2^-100 first (the loop's y is a product like x), for the tests of the vector exponential.
+pub(super) fn exp_neg_lanes_avx512(x: [f64; 8]) -> Option<[f64; 8]> {
+    if !std::arch::is_x86_feature_detected!("avx512f") {
+        return None;
+    }
+    #[target_feature(enable = "avx512f")]
+    fn lanes(x: __m512d) -> __m512d {
+        let (c_hi, c_lo) = (
+            _mm512_set1_pd(16.0 * LOG2_E),
+            _mm512_set1_pd(16.0 * LOG2_E_LO),
+        );
+        let y = _mm512_mul_pd(x, c_hi);
+        let y_lo = _mm512_fmadd_pd(x, c_lo, _mm512_fmsub_pd(x, c_hi, y));
+        let shifter = _mm512_set1_pd(SHIFTER);
+        let t = _mm512_sub_pd(shifter, y);
+        let s = _mm512_add_pd(_mm512_add_pd(y, _mm512_sub_pd(t, shifter)), y_lo);
+        let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(x, _mm512_set1_pd(EXP_UNDERFLOW));
+        exp2_sixteenths_avx512(t, s, near)
+    }
+    let mut out = [0.0; 8];
+    // SAFETY: the CPU supports AVX-512F (checked above); both arrays hold 8 f64.
+    unsafe { _mm512_storeu_pd(out.as_mut_ptr(), lanes(_mm512_loadu_pd(x.as_ptr()))) };
+    Some(out)
+}
+
+/// e^(-x) on 4 lanes through the AVX2 exponential, y = x log2(e) taken to about 2^-100
+/// first, for the tests of the vector exponential.
 pub(super) fn exp_neg_lanes_avx2(x: [f64; 4]) -> Option<[f64; 4]> {
     if !(std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
     {
         return None;
     }
+    #[target_feature(enable = "avx2,fma")]
+    fn lanes(x: __m256d) -> __m256d {
+        let (c_hi, c_lo) = (_mm256_set1_pd(LOG2_E), _mm256_set1_pd(LOG2_E_LO));
+        let y = _mm256_mul_pd(x, c_hi);
+        let y_lo = _mm256_fmadd_pd(x, c_lo, _mm256_fmsub_pd(x, c_hi, y));
+        let shifter = _mm256_set1_pd(SHIFTER);
+        let t = _mm256_sub_pd(shifter, y);
+        let s = _mm256_add_pd(_mm256_add_pd(y, _mm256_sub_pd(t, shifter)), y_lo);
+        let near = _mm256_cmp_pd::<_CMP_LE_OQ>(x, _mm256_set1_pd(EXP_UNDERFLOW));
+        exp2_avx2(t, s, near)
+    }
     let mut out = [0.0; 4];
     // SAFETY: the CPU supports AVX2 and FMA (checked above); both arrays hold 4 f64.
-    unsafe {
-        let v = exp_neg_avx2(_mm256_loadu_pd(x.as_ptr()));
-        _mm256_storeu_pd(out.as_mut_ptr(), v);
-    }
+    unsafe { _mm256_storeu_pd(out.as_mut_ptr(), lanes(_mm256_loadu_pd(x.as_ptr()))) };
     Some(out)
 }
 
-/// e^(-x) on 8 lanes through the AVX-512F path, for the tests of the vector exponential.
-pub(super) fn exp_neg_lanes_avx512(x: [f64; 8]) -> Option<[f64; 8]> {
-    if !std::arch::is_x86_feature_detected!("avx512f") {
-        return None;
-    }
-    let mut out = [0.0; 8];
-    // SAFETY: the CPU supports AVX-512F (checked above); both arrays hold 8 f64.
-    unsafe {
-        let v = exp_neg_avx512(_mm512_loadu_pd(x.as_ptr()));
-        _mm512_storeu_pd(out.as_mut_ptr(), v);
-    }
-    Some(out)
-}
-
-/// AVX-512F Yukawa path: the Newton loop's refined r^-3 (see `x86`), r = r^2 r^2 r^-3, and
-/// the factor newton + alpha (1 + x) e^(-x), x = r / lambda.
+/// AVX-512F Yukawa path in two passes per [`PASS`] sources (module docs): first the Newton
+/// loop's refined r^-3 (`x86`), y = ((r^2 c) r^2) r^-3 = r c with c = 16 log2(e) / lambda,
+/// and w = r^-3 p . d; then the factor m newton + m alpha (1 + x) 2^(-y/16), x = y ln 2 / 16,
+/// times w into the block's sum.
 #[target_feature(enable = "avx512f")]
 unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
-    let mut total = 0.0;
+    let per_source = SourceLaw::new(src, law, 16.0);
     let one = _mm512_set1_pd(1.0);
-    let inverse_range = _mm512_set1_pd(law.inverse_range);
+    let shifter = _mm512_set1_pd(SHIFTER);
+    let y_scale = _mm512_set1_pd(law.inverse_range * (16.0 * LOG2_E));
+    let y_near = _mm512_set1_pd(EXP_UNDERFLOW * (16.0 * LOG2_E));
+    let (mut y_buf, mut w_buf) = ([_mm512_setzero_pd(); PASS], [_mm512_setzero_pd(); PASS]);
+    let mut total = 0.0;
     for c in 0..nodes.chunks() {
-        let o = c * LANES;
-        // SAFETY: o + LANES <= padded length of every node array.
-        let (nx, ny, nz, px, py, pz) = unsafe {
-            (
-                _mm512_loadu_pd(nodes.x.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.y.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.z.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.px.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.py.as_ptr().add(o)),
-                _mm512_loadu_pd(nodes.pz.as_ptr().add(o)),
-            )
-        };
+        let [nx, ny, nz, px, py, pz] = node_block_avx512(nodes, c);
         let mut acc = _mm512_setzero_pd();
-        for e in 0..src.m.len() {
-            let dx = _mm512_sub_pd(_mm512_set1_pd(src.x[e]), nx);
-            let dy = _mm512_sub_pd(_mm512_set1_pd(src.y[e]), ny);
-            let dz = _mm512_sub_pd(_mm512_set1_pd(src.z[e]), nz);
-            let r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-            // m = 1: (1 y0) y0^2 is y0^3 bit for bit.
-            let inv_r3 = super::x86::scaled_inv_r3_avx512(r2, one);
-            let x = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, r2), inv_r3), inverse_range);
-            let decay = exp_neg_avx512(x);
-            let yukawa = _mm512_fmadd_pd(x, decay, decay);
-            // m (newton + alpha yukawa) with the per-source products made once, in scalars.
-            let (m_newton, m_alpha) = (src.m[e] * law.newton, src.m[e] * law.alpha);
-            let factor = _mm512_fmadd_pd(_mm512_set1_pd(m_alpha), yukawa, _mm512_set1_pd(m_newton));
-            let s = _mm512_mul_pd(inv_r3, factor);
-            let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
-            acc = _mm512_fmadd_pd(s, dot, acc);
+        for start in (0..src.m.len()).step_by(PASS) {
+            let end = (start + PASS).min(src.m.len());
+            let (ex, ey, ez) = (&src.x[start..end], &src.y[start..end], &src.z[start..end]);
+            for (i, (y_out, w_out)) in y_buf
+                .iter_mut()
+                .zip(&mut w_buf)
+                .take(end - start)
+                .enumerate()
+            {
+                let dx = _mm512_sub_pd(_mm512_set1_pd(ex[i]), nx);
+                let dy = _mm512_sub_pd(_mm512_set1_pd(ey[i]), ny);
+                let dz = _mm512_sub_pd(_mm512_set1_pd(ez[i]), nz);
+                let r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+                // m = 1: (1 y0) y0^2 is y0^3 bit for bit.
+                let inv_r3 = scaled_inv_r3_avx512(r2, one);
+                let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
+                *y_out = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, y_scale), r2), inv_r3);
+                *w_out = _mm512_mul_pd(inv_r3, dot);
+            }
+            let newton = &per_source.newton[start..end];
+            let (alpha, slope) = (&per_source.alpha[start..end], &per_source.slope[start..end]);
+            for (i, (y, w)) in y_buf.iter().zip(&w_buf).take(end - start).enumerate() {
+                let t = _mm512_sub_pd(shifter, *y);
+                let s = _mm512_add_pd(*y, _mm512_sub_pd(t, shifter));
+                // Far lanes (x > EXP_UNDERFLOW) and NaN fail the ordered compare: exactly 0.
+                let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(*y, y_near);
+                let decay = exp2_sixteenths_avx512(t, s, near);
+                let growth =
+                    _mm512_fmadd_pd(_mm512_set1_pd(slope[i]), *y, _mm512_set1_pd(alpha[i]));
+                let factor = _mm512_fmadd_pd(decay, growth, _mm512_set1_pd(newton[i]));
+                acc = _mm512_fmadd_pd(*w, factor, acc);
+            }
         }
-        let mut lanes = [0.0f64; LANES];
-        // SAFETY: `lanes` holds exactly 8 f64.
-        unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), acc) };
-        total += reduce_lanes(lanes);
+        total += reduce_avx512(acc);
     }
     total
 }
 
-/// AVX2 + FMA Yukawa path: one 8-node block as two 4-lane halves, exact sqrt and division.
+/// AVX2 + FMA Yukawa path: one 8-node block as two 4-lane halves, exact sqrt and division, in
+/// the two passes of the AVX-512 path with y = r log2(e) / lambda and 2^(-y).
 #[target_feature(enable = "avx2,fma")]
 unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
-    let mut total = 0.0;
+    let per_source = SourceLaw::new(src, law, 1.0);
     let one = _mm256_set1_pd(1.0);
-    let newton = _mm256_set1_pd(law.newton);
-    let alpha = _mm256_set1_pd(law.alpha);
-    let inverse_range = _mm256_set1_pd(law.inverse_range);
+    let shifter = _mm256_set1_pd(SHIFTER);
+    let y_scale = _mm256_set1_pd(law.inverse_range * LOG2_E);
+    let y_near = _mm256_set1_pd(EXP_UNDERFLOW * LOG2_E);
+    let zero = _mm256_setzero_pd();
+    let (mut y_buf, mut w_buf) = ([[zero; 2]; PASS], [[zero; 2]; PASS]);
+    let mut total = 0.0;
     for c in 0..nodes.chunks() {
-        let o = c * LANES;
-        let load = |v: &[f64], k: usize| {
-            // SAFETY: o + k + 4 <= padded length (k is 0 or 4).
-            unsafe { _mm256_loadu_pd(v.as_ptr().add(o + k)) }
-        };
-        let (nx0, ny0, nz0) = (load(&nodes.x, 0), load(&nodes.y, 0), load(&nodes.z, 0));
-        let (nx1, ny1, nz1) = (load(&nodes.x, 4), load(&nodes.y, 4), load(&nodes.z, 4));
-        let (px0, py0, pz0) = (load(&nodes.px, 0), load(&nodes.py, 0), load(&nodes.pz, 0));
-        let (px1, py1, pz1) = (load(&nodes.px, 4), load(&nodes.py, 4), load(&nodes.pz, 4));
-        let mut acc0 = _mm256_setzero_pd();
-        let mut acc1 = _mm256_setzero_pd();
-        for e in 0..src.m.len() {
-            let ex = _mm256_set1_pd(src.x[e]);
-            let ey = _mm256_set1_pd(src.y[e]);
-            let ez = _mm256_set1_pd(src.z[e]);
-            let m = _mm256_set1_pd(src.m[e]);
-            let term = |nx, ny, nz, px, py, pz| {
-                let dx = _mm256_sub_pd(ex, nx);
-                let dy = _mm256_sub_pd(ey, ny);
-                let dz = _mm256_sub_pd(ez, nz);
-                let r2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
-                let r = _mm256_sqrt_pd(r2);
-                let inv_r3 = _mm256_div_pd(one, _mm256_mul_pd(r2, r));
-                let x = _mm256_mul_pd(r, inverse_range);
-                let decay = exp_neg_avx2(x);
-                let yukawa = _mm256_fmadd_pd(x, decay, decay);
-                let factor = _mm256_fmadd_pd(alpha, yukawa, newton);
-                let dot = _mm256_fmadd_pd(pz, dz, _mm256_fmadd_pd(py, dy, _mm256_mul_pd(px, dx)));
-                (_mm256_mul_pd(_mm256_mul_pd(m, inv_r3), factor), dot)
-            };
-            let (s0, d0) = term(nx0, ny0, nz0, px0, py0, pz0);
-            let (s1, d1) = term(nx1, ny1, nz1, px1, py1, pz1);
-            acc0 = _mm256_fmadd_pd(s0, d0, acc0);
-            acc1 = _mm256_fmadd_pd(s1, d1, acc1);
+        let halves = [
+            node_half_block_avx2(nodes, c, 0),
+            node_half_block_avx2(nodes, c, 4),
+        ];
+        let mut acc = [zero; 2];
+        for start in (0..src.m.len()).step_by(PASS) {
+            let end = (start + PASS).min(src.m.len());
+            let (ex, ey, ez) = (&src.x[start..end], &src.y[start..end], &src.z[start..end]);
+            for (i, (y_out, w_out)) in y_buf
+                .iter_mut()
+                .zip(&mut w_buf)
+                .take(end - start)
+                .enumerate()
+            {
+                let (sx, sy, sz) = (
+                    _mm256_set1_pd(ex[i]),
+                    _mm256_set1_pd(ey[i]),
+                    _mm256_set1_pd(ez[i]),
+                );
+                for (h, [nx, ny, nz, px, py, pz]) in halves.iter().enumerate() {
+                    let dx = _mm256_sub_pd(sx, *nx);
+                    let dy = _mm256_sub_pd(sy, *ny);
+                    let dz = _mm256_sub_pd(sz, *nz);
+                    let r2 =
+                        _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
+                    let r = _mm256_sqrt_pd(r2);
+                    let inv_r3 = _mm256_div_pd(one, _mm256_mul_pd(r2, r));
+                    let dot =
+                        _mm256_fmadd_pd(*pz, dz, _mm256_fmadd_pd(*py, dy, _mm256_mul_pd(*px, dx)));
+                    y_out[h] = _mm256_mul_pd(r, y_scale);
+                    w_out[h] = _mm256_mul_pd(inv_r3, dot);
+                }
+            }
+            let newton = &per_source.newton[start..end];
+            let (alpha, slope) = (&per_source.alpha[start..end], &per_source.slope[start..end]);
+            for (i, (y, w)) in y_buf.iter().zip(&w_buf).take(end - start).enumerate() {
+                let (m_newton, m_alpha) = (_mm256_set1_pd(newton[i]), _mm256_set1_pd(alpha[i]));
+                let m_slope = _mm256_set1_pd(slope[i]);
+                for h in 0..2 {
+                    let t = _mm256_sub_pd(shifter, y[h]);
+                    let s = _mm256_add_pd(y[h], _mm256_sub_pd(t, shifter));
+                    let near = _mm256_cmp_pd::<_CMP_LE_OQ>(y[h], y_near);
+                    let decay = exp2_avx2(t, s, near);
+                    let growth = _mm256_fmadd_pd(m_slope, y[h], m_alpha);
+                    let factor = _mm256_fmadd_pd(decay, growth, m_newton);
+                    acc[h] = _mm256_fmadd_pd(w[h], factor, acc[h]);
+                }
+            }
         }
-        let mut lanes = [0.0f64; LANES];
-        // SAFETY: `lanes` holds exactly 8 f64.
-        unsafe {
-            _mm256_storeu_pd(lanes.as_mut_ptr(), acc0);
-            _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc1);
-        }
-        total += reduce_lanes(lanes);
+        total += reduce_avx2(acc[0], acc[1]);
     }
     total
 }
