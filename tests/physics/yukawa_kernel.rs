@@ -199,3 +199,44 @@ proptest! {
         }
     }
 }
+
+/// |got - want| in units of the spacing of doubles at `want` (a positive normal number).
+fn spacing_ulps(got: f64, want: f64) -> f64 {
+    (got - want).abs() / (f64::from_bits(want.to_bits() + 1) - want)
+}
+
+#[test]
+fn exp_max_ulp_error_over_the_whole_range() {
+    // 4e6 arguments evenly spread over [0, EXP_UNDERFLOW] (and the first 1e5 of them again
+    // on [0, 1e-3]), every path lane by lane: the worst error in ulps (the spacing of
+    // doubles at f64::exp's value) is the figure exp.rs and docs/design.md quote.
+    let count = 4_000_000;
+    let mut worst = [0.0f64; 3];
+    for start in (0..count).step_by(LANES) {
+        let x: [f64; LANES] = std::array::from_fn(|l| {
+            let k = (start + l) as f64;
+            if start < 100_000 {
+                1e-3 * k / 1e5
+            } else {
+                EXP_UNDERFLOW * k / (count - 1) as f64
+            }
+        });
+        for (p, path) in PATHS.iter().enumerate() {
+            let got = exp_neg_with(*path, x);
+            for l in 0..LANES {
+                worst[p] = worst[p].max(spacing_ulps(got[l], (-x[l]).exp()));
+            }
+        }
+    }
+    assert!(
+        worst[0] <= 1.0 && worst[1] <= 1.0 && worst[2] <= 2.0,
+        "worst ulps per path: {worst:?}"
+    );
+    // Above EXP_UNDERFLOW, where e^(-x) would be subnormal, up to EXP_ZERO: exactly 0.
+    for k in 1..=1000 {
+        let x = [EXP_UNDERFLOW + (EXP_ZERO - EXP_UNDERFLOW) * k as f64 / 1000.0; LANES];
+        for path in PATHS {
+            assert_eq!(exp_neg_with(path, x), [0.0; LANES], "{path:?} at {}", x[0]);
+        }
+    }
+}

@@ -91,6 +91,25 @@ pub(super) const EXP2_NEG_SIXTEENTHS: [f64; 7] = [
     1.0,
 ];
 
+/// 2^(-y) for y >= 0 with the reduction and polynomial of the AVX2 exponential, in plain
+/// arithmetic (no FMA): t = [`SHIFTER`] - y holds -round(y), s = y - round(y) is exact, and
+/// 2^(-round(y)) is built in the exponent bits; 0 for y > [`EXP_UNDERFLOW`] log2(e) and NaN.
+/// The portable Yukawa loop's exponential, y = r log2(e) / lambda.
+#[inline(always)]
+pub(super) fn exp2_neg(y: f64) -> f64 {
+    let near = y <= EXP_UNDERFLOW * std::f64::consts::LOG2_E;
+    let t = SHIFTER - y;
+    let s = y + (t - SHIFTER);
+    let mut p = EXP2_NEG[0];
+    for c in &EXP2_NEG[1..] {
+        p = p * s + c;
+    }
+    // -round(y) in [-1022, 0] (where near) shifted into the exponent field of 1.0.
+    let scale = f64::from_bits((t.to_bits() << 52).wrapping_add(1.0f64.to_bits()));
+    // A mask rather than a select, which compiles to a branch that keeps the loop scalar.
+    f64::from_bits((p * scale).to_bits() & 0u64.wrapping_sub(u64::from(near)))
+}
+
 /// e^(-x) for x >= 0 (module docs); 0 for x > [`EXP_UNDERFLOW`], x = inf and NaN. Written
 /// without branches (a select at the end) so that the portable loop vectorises.
 #[inline(always)]
@@ -113,5 +132,28 @@ pub fn exp_neg(x: f64) -> f64 {
         0.0
     } else {
         p * scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp2_neg_is_within_1_ulp_of_the_standard_library_and_0_past_the_underflow() {
+        let top = EXP_UNDERFLOW * std::f64::consts::LOG2_E;
+        let count = 1_000_000;
+        for k in 0..=count {
+            let y = top * k as f64 / count as f64;
+            let (got, want) = (exp2_neg(y), (-y).exp2());
+            let spacing = f64::from_bits(want.to_bits() + 1) - want;
+            assert!(
+                (got - want).abs() <= spacing,
+                "y = {y}: {got:e} vs {want:e}"
+            );
+        }
+        for y in [top * (1.0 + 1e-15), 1030.0, 1e5, f64::INFINITY, f64::NAN] {
+            assert_eq!(exp2_neg(y), 0.0, "y = {y}");
+        }
     }
 }

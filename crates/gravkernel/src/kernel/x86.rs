@@ -94,20 +94,20 @@ unsafe fn modal_sum_avx2(nodes: &PackedNodes, src: &Sources<'_>) -> f64 {
 #[target_feature(enable = "avx512f")]
 #[inline]
 pub(super) fn node_block_avx512(nodes: &PackedNodes, c: usize) -> [__m512d; 6] {
-    let r = c * LANES..(c + 1) * LANES;
-    let v = [
-        &nodes.x, &nodes.y, &nodes.z, &nodes.px, &nodes.py, &nodes.pz,
-    ]
-    .map(|v| &v[r.clone()]);
-    // SAFETY: each slice holds exactly 8 f64.
+    let o = c * LANES;
+    assert!(
+        o + LANES <= nodes.x.len(),
+        "block {c} past the padded nodes"
+    );
+    // SAFETY: o + LANES <= the padded length, the same for all six arrays.
     unsafe {
         [
-            _mm512_loadu_pd(v[0].as_ptr()),
-            _mm512_loadu_pd(v[1].as_ptr()),
-            _mm512_loadu_pd(v[2].as_ptr()),
-            _mm512_loadu_pd(v[3].as_ptr()),
-            _mm512_loadu_pd(v[4].as_ptr()),
-            _mm512_loadu_pd(v[5].as_ptr()),
+            _mm512_loadu_pd(nodes.x.as_ptr().add(o)),
+            _mm512_loadu_pd(nodes.y.as_ptr().add(o)),
+            _mm512_loadu_pd(nodes.z.as_ptr().add(o)),
+            _mm512_loadu_pd(nodes.px.as_ptr().add(o)),
+            _mm512_loadu_pd(nodes.py.as_ptr().add(o)),
+            _mm512_loadu_pd(nodes.pz.as_ptr().add(o)),
         ]
     }
 }
@@ -117,20 +117,20 @@ pub(super) fn node_block_avx512(nodes: &PackedNodes, c: usize) -> [__m512d; 6] {
 #[target_feature(enable = "avx2")]
 #[inline]
 pub(super) fn node_half_block_avx2(nodes: &PackedNodes, c: usize, k: usize) -> [__m256d; 6] {
-    let r = c * LANES + k..c * LANES + k + 4;
-    let v = [
-        &nodes.x, &nodes.y, &nodes.z, &nodes.px, &nodes.py, &nodes.pz,
-    ]
-    .map(|v| &v[r.clone()]);
-    // SAFETY: each slice holds exactly 4 f64.
+    let o = c * LANES + k;
+    assert!(
+        k <= 4 && o + 4 <= nodes.x.len(),
+        "half block {c}, {k} past the padded nodes"
+    );
+    // SAFETY: o + 4 <= the padded length, the same for all six arrays.
     unsafe {
         [
-            _mm256_loadu_pd(v[0].as_ptr()),
-            _mm256_loadu_pd(v[1].as_ptr()),
-            _mm256_loadu_pd(v[2].as_ptr()),
-            _mm256_loadu_pd(v[3].as_ptr()),
-            _mm256_loadu_pd(v[4].as_ptr()),
-            _mm256_loadu_pd(v[5].as_ptr()),
+            _mm256_loadu_pd(nodes.x.as_ptr().add(o)),
+            _mm256_loadu_pd(nodes.y.as_ptr().add(o)),
+            _mm256_loadu_pd(nodes.z.as_ptr().add(o)),
+            _mm256_loadu_pd(nodes.px.as_ptr().add(o)),
+            _mm256_loadu_pd(nodes.py.as_ptr().add(o)),
+            _mm256_loadu_pd(nodes.pz.as_ptr().add(o)),
         ]
     }
 }

@@ -209,14 +209,14 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
         let [nx, ny, nz, px, py, pz] = node_block_avx512(nodes, c);
         let mut acc = _mm512_setzero_pd();
         for start in (0..src.m.len()).step_by(PASS) {
-            let end = (start + PASS).min(src.m.len());
-            let (ex, ey, ez) = (&src.x[start..end], &src.y[start..end], &src.z[start..end]);
-            for (i, (y_out, w_out)) in y_buf
-                .iter_mut()
-                .zip(&mut w_buf)
-                .take(end - start)
-                .enumerate()
-            {
+            let n = (src.m.len() - start).min(PASS);
+            let (ex, ey, ez) = (
+                &src.x[start..][..n],
+                &src.y[start..][..n],
+                &src.z[start..][..n],
+            );
+            let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
+            for i in 0..n {
                 let dx = _mm512_sub_pd(_mm512_set1_pd(ex[i]), nx);
                 let dy = _mm512_sub_pd(_mm512_set1_pd(ey[i]), ny);
                 let dz = _mm512_sub_pd(_mm512_set1_pd(ez[i]), nz);
@@ -224,21 +224,24 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
                 // m = 1: (1 y0) y0^2 is y0^3 bit for bit.
                 let inv_r3 = scaled_inv_r3_avx512(r2, one);
                 let dot = _mm512_fmadd_pd(pz, dz, _mm512_fmadd_pd(py, dy, _mm512_mul_pd(px, dx)));
-                *y_out = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, y_scale), r2), inv_r3);
-                *w_out = _mm512_mul_pd(inv_r3, dot);
+                ys[i] = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, y_scale), r2), inv_r3);
+                ws[i] = _mm512_mul_pd(inv_r3, dot);
             }
-            let newton = &per_source.newton[start..end];
-            let (alpha, slope) = (&per_source.alpha[start..end], &per_source.slope[start..end]);
-            for (i, (y, w)) in y_buf.iter().zip(&w_buf).take(end - start).enumerate() {
-                let t = _mm512_sub_pd(shifter, *y);
-                let s = _mm512_add_pd(*y, _mm512_sub_pd(t, shifter));
+            let newton = &per_source.newton[start..][..n];
+            let (alpha, slope) = (
+                &per_source.alpha[start..][..n],
+                &per_source.slope[start..][..n],
+            );
+            for i in 0..n {
+                let (y, w) = (ys[i], ws[i]);
+                let t = _mm512_sub_pd(shifter, y);
+                let s = _mm512_add_pd(y, _mm512_sub_pd(t, shifter));
                 // Far lanes (x > EXP_UNDERFLOW) and NaN fail the ordered compare: exactly 0.
-                let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(*y, y_near);
+                let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(y, y_near);
                 let decay = exp2_sixteenths_avx512(t, s, near);
-                let growth =
-                    _mm512_fmadd_pd(_mm512_set1_pd(slope[i]), *y, _mm512_set1_pd(alpha[i]));
+                let growth = _mm512_fmadd_pd(_mm512_set1_pd(slope[i]), y, _mm512_set1_pd(alpha[i]));
                 let factor = _mm512_fmadd_pd(decay, growth, _mm512_set1_pd(newton[i]));
-                acc = _mm512_fmadd_pd(*w, factor, acc);
+                acc = _mm512_fmadd_pd(w, factor, acc);
             }
         }
         total += reduce_avx512(acc);
@@ -265,14 +268,14 @@ unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: Yuk
         ];
         let mut acc = [zero; 2];
         for start in (0..src.m.len()).step_by(PASS) {
-            let end = (start + PASS).min(src.m.len());
-            let (ex, ey, ez) = (&src.x[start..end], &src.y[start..end], &src.z[start..end]);
-            for (i, (y_out, w_out)) in y_buf
-                .iter_mut()
-                .zip(&mut w_buf)
-                .take(end - start)
-                .enumerate()
-            {
+            let n = (src.m.len() - start).min(PASS);
+            let (ex, ey, ez) = (
+                &src.x[start..][..n],
+                &src.y[start..][..n],
+                &src.z[start..][..n],
+            );
+            let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
+            for i in 0..n {
                 let (sx, sy, sz) = (
                     _mm256_set1_pd(ex[i]),
                     _mm256_set1_pd(ey[i]),
@@ -288,23 +291,27 @@ unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: Yuk
                     let inv_r3 = _mm256_div_pd(one, _mm256_mul_pd(r2, r));
                     let dot =
                         _mm256_fmadd_pd(*pz, dz, _mm256_fmadd_pd(*py, dy, _mm256_mul_pd(*px, dx)));
-                    y_out[h] = _mm256_mul_pd(r, y_scale);
-                    w_out[h] = _mm256_mul_pd(inv_r3, dot);
+                    ys[i][h] = _mm256_mul_pd(r, y_scale);
+                    ws[i][h] = _mm256_mul_pd(inv_r3, dot);
                 }
             }
-            let newton = &per_source.newton[start..end];
-            let (alpha, slope) = (&per_source.alpha[start..end], &per_source.slope[start..end]);
-            for (i, (y, w)) in y_buf.iter().zip(&w_buf).take(end - start).enumerate() {
+            let newton = &per_source.newton[start..][..n];
+            let (alpha, slope) = (
+                &per_source.alpha[start..][..n],
+                &per_source.slope[start..][..n],
+            );
+            for i in 0..n {
                 let (m_newton, m_alpha) = (_mm256_set1_pd(newton[i]), _mm256_set1_pd(alpha[i]));
                 let m_slope = _mm256_set1_pd(slope[i]);
                 for h in 0..2 {
-                    let t = _mm256_sub_pd(shifter, y[h]);
-                    let s = _mm256_add_pd(y[h], _mm256_sub_pd(t, shifter));
-                    let near = _mm256_cmp_pd::<_CMP_LE_OQ>(y[h], y_near);
+                    let (y, w) = (ys[i][h], ws[i][h]);
+                    let t = _mm256_sub_pd(shifter, y);
+                    let s = _mm256_add_pd(y, _mm256_sub_pd(t, shifter));
+                    let near = _mm256_cmp_pd::<_CMP_LE_OQ>(y, y_near);
                     let decay = exp2_avx2(t, s, near);
-                    let growth = _mm256_fmadd_pd(m_slope, y[h], m_alpha);
+                    let growth = _mm256_fmadd_pd(m_slope, y, m_alpha);
                     let factor = _mm256_fmadd_pd(decay, growth, m_newton);
-                    acc[h] = _mm256_fmadd_pd(w[h], factor, acc[h]);
+                    acc[h] = _mm256_fmadd_pd(w, factor, acc[h]);
                 }
             }
         }

@@ -4,8 +4,8 @@
 //! the field of a cloud and the plain double loop the fast paths are tested against; the SIMD
 //! loops are in `x86`, the exponential in `exp`.
 
-use super::exp::exp_neg;
-use super::packed::{PackedNodes, Sources};
+use super::exp::{exp2_neg, exp_neg};
+use super::packed::{reduce_lanes, PackedNodes, Sources, LANES};
 use crate::detector::DetectorNodes;
 use crate::geometry::PointCloud;
 
@@ -60,12 +60,50 @@ impl YukawaLaw {
     }
 }
 
-/// The chunked Yukawa sum in plain Rust: the loop of `portable_sum` with the factor.
+/// Sources per pass of [`portable_sum_yukawa`].
+const PASS: usize = 64;
+
+/// The chunked Yukawa sum in plain Rust, in the two passes of the SIMD loops (`x86_yukawa`):
+/// per block of nodes and [`PASS`] sources, first y = r log2(e) / lambda and w = m p . d / r^3
+/// (exact sqrt and division), then the factor with [`exp2_neg`], lane by lane.
 pub(super) fn portable_sum_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
-    super::portable::chunked_sum(nodes, src, |r2| {
-        let dist = r2.sqrt();
-        law.factor(dist) / (r2 * dist)
-    })
+    let y_scale = law.inverse_range * std::f64::consts::LOG2_E;
+    let slope = law.alpha * std::f64::consts::LN_2;
+    let (mut ys, mut ws) = ([[0.0f64; LANES]; PASS], [[0.0f64; LANES]; PASS]);
+    let mut total = 0.0;
+    for c in 0..nodes.chunks() {
+        let r = c * LANES..(c + 1) * LANES;
+        let block = |v: &[f64]| -> [f64; LANES] { std::array::from_fn(|l| v[r.start + l]) };
+        let (nx, ny, nz) = (block(&nodes.x), block(&nodes.y), block(&nodes.z));
+        let (px, py, pz) = (block(&nodes.px), block(&nodes.py), block(&nodes.pz));
+        let mut acc = [0.0f64; LANES];
+        for start in (0..src.m.len()).step_by(PASS) {
+            let n = (src.m.len() - start).min(PASS);
+            let (ex, ey, ez) = (
+                &src.x[start..][..n],
+                &src.y[start..][..n],
+                &src.z[start..][..n],
+            );
+            let m = &src.m[start..][..n];
+            for i in 0..n {
+                for l in 0..LANES {
+                    let (dx, dy, dz) = (ex[i] - nx[l], ey[i] - ny[l], ez[i] - nz[l]);
+                    let r2 = dx * dx + dy * dy + dz * dz;
+                    let dist = r2.sqrt();
+                    ys[i][l] = dist * y_scale;
+                    ws[i][l] = m[i] * (px[l] * dx + py[l] * dy + pz[l] * dz) / (r2 * dist);
+                }
+            }
+            for (y, w) in ys[..n].iter().zip(&ws[..n]) {
+                for l in 0..LANES {
+                    let growth = law.alpha + slope * y[l];
+                    acc[l] += w[l] * (law.newton + exp2_neg(y[l]) * growth);
+                }
+            }
+        }
+        total += reduce_lanes(acc);
+    }
+    total
 }
 
 /// The Yukawa sum written as the plain double loop with `f64::exp`: the reference.
