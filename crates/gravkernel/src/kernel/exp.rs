@@ -1,23 +1,29 @@
 //! e^(-x) for x >= 0: the scalar function of the portable paths and the constants of the
 //! vector exponentials in `x86_yukawa` (docs/design.md#yukawa-interaction).
 //!
-//! Scalar ([`exp_neg`]): range reduction -x = n ln 2 - u with n = round(-x / ln 2) and
-//! |u| <= ln 2 / 2 (Cody and Waite: ln 2 in two parts, the first with trailing zeros so that
-//! n ln2_hi is exact), e^(-u) from the degree-11 minimax polynomial [`EXP_NEG_MINIMAX`] and
-//! the scaling by 2^n built in the exponent bits. It needs no fused multiply-add, which the
-//! baseline x86-64 build of the portable path lacks.
+//! Scalar ([`exp_neg`], the factor of the field sums and of [`super::YukawaLaw::factor`]):
+//! range reduction -x = n ln 2 - u with n = round(-x / ln 2) and |u| <= ln 2 / 2 (Cody and
+//! Waite: ln 2 in two parts, the first with trailing zeros so that n ln2_hi is exact), e^(-u)
+//! from the degree-11 minimax polynomial [`EXP_NEG_MINIMAX`] and the scaling by 2^n built in
+//! the exponent bits. It needs no fused multiply-add, which the portable path's baseline
+//! x86-64 build lacks.
 //!
-//! The vector paths reduce in base 2 instead: e^(-x) = 2^(-y/N), y = x N / ln 2, N = 16 on
-//! AVX-512 (a 16-entry table of 2^(j/16)) and 1 on AVX2, with n = round(y) and s = y - n
-//! exact (Sterbenz), so the reduction costs three additions and no multiplication; the Yukawa
-//! loops compute y from r directly with y's scale folded into 1/lambda (y is then rounded
-//! like x itself would be).
+//! The Yukawa loops reduce in base 2 instead, e^(-x) = 2^(-y/N) with y = x N / ln 2: N = 16
+//! on AVX-512 (a 16-entry table of 2^(j/16), [`EXP2_NEG_SIXTEENTHS`]), N = 1 on AVX2 and
+//! the portable loop ([`exp2_neg`], [`EXP2_NEG`]). n = round(y) comes from the shifter and
+//! s = y - n is exact (Sterbenz), so the reduction is three additions: no multiplication and
+//! no two-part constant. The loops take y = r N / (lambda ln 2) as a product of r's factors
+//! with the constant folded into 1/lambda, rounded as x = r / lambda itself would be: either
+//! way e^(-r/lambda) carries the relative error x (a few 1e-16) of its rounded argument.
 //!
-//! Measured against `f64::exp(-x)` over 0 <= x <= [`EXP_UNDERFLOW`] (test
-//! `exp_max_ulp_error_over_the_whole_range`): scalar within 1 ulp, AVX2 and AVX-512 within
-//! 1 ulp. Beyond it e^(-x) < 3.3e-308 would be subnormal: every path returns exactly 0 there
-//! (so also from [`EXP_ZERO`] on), for x = inf and for NaN, so a far pair adds nothing and
-//! never a NaN.
+//! Measured against `f64::exp(-x)` on 4e6 points of 0 <= x <= [`EXP_UNDERFLOW`], y taken to
+//! about 2^-100 from x (test `exp_max_ulp_error_over_the_whole_range`), in units of the
+//! spacing of doubles at the value: [`exp_neg`] within 1 ulp, AVX2 within 1 ulp, AVX-512
+//! within 2 ulp (the table's rounding, the polynomial's last step and the scaling each add up
+//! to half an ulp); [`exp2_neg`] is within 1 ulp of `f64::exp2(-y)` (unit test). Beyond
+//! [`EXP_UNDERFLOW`] e^(-x) < 3.3e-308 would be subnormal: every path returns exactly 0
+//! there (so also from [`EXP_ZERO`] on), for x = inf and for NaN, so a far pair adds nothing
+//! and never a NaN.
 
 /// Largest x for which [`exp_neg`] and the vector exponentials return a normal number; above
 /// it, exactly 0.

@@ -44,7 +44,7 @@ pub(super) fn avx2_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw
 }
 
 /// Sources per pass: the buffer of y and w (2 x 64 vectors, 8 kB on AVX-512) stays in the L1
-/// cache; 32 and 128 ran as fast.
+/// cache; 32 and 128 ran as fast on AVX-512, 8 as fast on AVX2.
 const PASS: usize = 64;
 
 /// The law's per-source scalars, made once per call: m newton, m alpha and m alpha ln 2 / N,
