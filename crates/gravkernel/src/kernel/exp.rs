@@ -47,10 +47,10 @@ const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 /// points take y = x log2(e) to about 2^-100 (the Yukawa loops need not, see the module docs).
 pub(super) const LOG2_E_LO: f64 = 2.035_527_374_093_103_3e-17;
 
-// The polynomials below are minimax in relative error (Remez exchange in mpmath at 60 digits
-// on the interval widened by 1e-6), their coefficients rounded to doubles; the rounded
-// polynomial's relative error, measured on 20001 points, is quoted with each. Highest degree
-// first, for Horner's scheme.
+// The polynomials below are minimax in relative error (scripts/exp_minimax.py, whose output
+// they are: Remez exchange in mpmath at 60 digits on the interval widened by 1e-6), their
+// coefficients rounded to doubles; the rounded polynomial's relative error, measured on 20001
+// points, is quoted with each. Highest degree first, for Horner's scheme.
 
 /// e^(-u), |u| <= ln 2 / 2, degree 11: relative error 2.3e-17 (0.2 ulp).
 pub(super) const EXP_NEG_MINIMAX: [f64; 12] = [
