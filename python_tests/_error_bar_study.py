@@ -23,6 +23,7 @@ import numpy as np
 import gravpy
 from gravpy import AxisRule, Bar, BodyRule, Cylinder, Hole, NumericalAccuracyWarning, PointBody
 from gravpy import Resolution, Setup
+from gravpy.errors import OverlapError
 
 #: The contract (issue 23): coverage per regime, and how tight the bar is.
 MIN_COVERAGE = 0.95
@@ -119,8 +120,18 @@ def draw_case(rng: np.random.Generator) -> Case:
     if kind == "one bar":
         setup = Setup(detector=detector, bars=(_bar(rng, float(rng.uniform(0.2, 0.8)) * length, band),))
     elif kind == "two bars":
-        half = float(rng.uniform(0.25, 0.45)) * length
-        setup = Setup(detector=detector, bars=(_bar(rng, length / 2 - half, band), _bar(rng, length / 2 + half, band)))
+        # Two bars whose swept volumes overlap are refused by the setup: draw the pair again
+        # (only such a draw takes more numbers from rng, so other seeds keep their setups).
+        for _ in range(100):
+            half = float(rng.uniform(0.25, 0.45)) * length
+            pair = (_bar(rng, length / 2 - half, band), _bar(rng, length / 2 + half, band))
+            try:
+                setup = Setup(detector=detector, bars=pair)
+                break
+            except OverlapError:
+                continue
+        else:
+            raise AssertionError("no two bars apart in 100 draws")
     elif kind == "points":
         setup = Setup(detector=detector, bars=(), bodies=(_points(rng, float(rng.uniform(0.2, 0.8)) * length, band),))
     else:

@@ -1,6 +1,6 @@
 """The error bar as a contract (issue 23): over random setups at the default resolution, it
-covers the error against a converged reference in every regime, and it says something (the
-contract's tightness is not yet met on this seed: see GUARD_MEDIAN_RATIO).
+covers the error against a converged reference in every regime, and it is as tight as the
+contract asks (a median bar/error of at most 10, at most 2 % of the bars over 1000 times).
 
 The setups, references and figures are ``_error_bar_study.py``'s; ``benches/error_bar.py``
 prints the same table over more setups. ``pytest -s`` shows it.
@@ -37,14 +37,6 @@ MIN_DECIDED = 40
 MIN_SETUPS = 8
 
 
-#: Tightness the bar holds on this seed today (11 and 3.9 %), with a margin: a regression
-#: guard. The contract's own 10 and 2 % hold on the seed the estimator was tuned on (23:
-#: `benches/error_bar.py --contract-only --setups 50 --model 1d --most-angles 512`), not yet here
-#: (issue 23 stays open for them: test_the_default_error_bar_is_as_tight_as_the_contract_asks).
-GUARD_MEDIAN_RATIO = 15.0
-GUARD_FRACTION_ABOVE_1000 = 0.05
-
-
 @pytest.fixture(scope="module")
 def summary() -> Summary:
     """The study of the contract's setups, once for the module."""
@@ -60,12 +52,11 @@ def test_the_default_error_bar_covers_every_regime(summary: Summary) -> None:
         assert regime.covered >= MIN_COVERAGE, (regime, format_summary(summary))
     # An exactly zero harmonic (a symmetric rotor's odd one) carries a bar of exactly zero.
     assert summary.zeros > 0 and summary.zeros_with_a_bar == 0, format_summary(summary)
-    assert summary.median_ratio <= GUARD_MEDIAN_RATIO, format_summary(summary)
-    assert summary.above_1000 <= GUARD_FRACTION_ABOVE_1000, format_summary(summary)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 23: median 11 and 3.9 % above 1000x on this seed")
 def test_the_default_error_bar_is_as_tight_as_the_contract_asks(summary: Summary) -> None:
+    """5.7 and 1.3 % on this seed (11 and 3.9 % before the bars' cross-section was measured
+    directly: docs/design.md#error-model, "The contract")."""
     assert summary.median_ratio <= MAX_MEDIAN_RATIO, format_summary(summary)
     assert summary.above_1000 <= MAX_FRACTION_ABOVE_1000, format_summary(summary)
 

@@ -11,8 +11,11 @@
 //!   slows (near contact), algebraically (`aliasing_tail.rs`);
 //! - bar, body and detector quadrature: two embedded lower-order rules (one step coarser on
 //!   every spatial axis, then one more) estimate the full rule's error by Richardson's
-//!   argument. Where a turning point body passes the detector nearer than half the detector's
-//!   node spacing, no rule resolves it and there is no bound: the bar is infinite.
+//!   argument; the bars' cross-section, which those rules misjudge away from contact, is
+//!   measured directly one Gauss point finer on a cheap carrier rule where it explains the
+//!   first embedded change (`cross_section.rs`). Where a turning point body passes the
+//!   detector nearer than half the detector's node spacing, no rule resolves it and there is
+//!   no bound: the bar is infinite.
 
 use super::aliasing_tail::aliasing;
 use super::configuration::Direction;
@@ -90,7 +93,7 @@ pub struct ErrorBar {
 
 /// One step down of an axis rule: half the cells (the error of a composite Gauss rule of
 /// order p then grows by a steady 2^(2p)), or one Gauss point less in a single cell.
-fn lower(rule: AxisRule) -> AxisRule {
+pub(super) fn lower(rule: AxisRule) -> AxisRule {
     if rule.cells >= 2 {
         AxisRule {
             cells: rule.cells / 2,
@@ -154,7 +157,8 @@ fn single_point_variants(res: &Resolution, coarse: &Resolution) -> Vec<Resolutio
 impl Engine {
     /// The error bar of `responses`, the responses of `sweep` on `grid` with `mode` (its
     /// round-off part from [`Engine::sample_roundoff`] over the grid's distances). With `quadrature`
-    /// the embedded-rule indicator is included (two coarser sweeps, a few per cent of the
+    /// the embedded-rule indicator is included (two coarser sweeps and, for bars of point
+    /// masses, three carrier sweeps of their cross-section: together about a tenth of the
     /// cost); without it, only round-off and aliasing (for a caller that refines every axis
     /// itself).
     ///
@@ -286,6 +290,21 @@ impl Engine {
                     .position(|&k| k == m)
                     .map(|w| estimate[(c * nw + w) * nd + i])
             };
+            // Gamma of the full and the first embedded rule on the grid's own harmonics, for
+            // the bars' cross-section measured directly (`cross_section.rs`).
+            let on_grid = |values: &[num_complex::Complex64]| -> Vec<num_complex::Complex64> {
+                (0..size)
+                    .map(|e| {
+                        let (c, j, i) = (e / (nh * nd), (e / nd) % nh, e % nd);
+                        let w = wide.harmonics.iter().position(|&k| k == grid.harmonics[j]);
+                        w.map_or(num_complex::Complex64::new(0.0, 0.0), |w| {
+                            values[(c * nw + w) * nd + i]
+                        })
+                    })
+                    .collect()
+            };
+            let cross =
+                self.cross_section(grid, &on_grid(&full), &on_grid(&level1), mode, cancel)?;
             for c in 0..nc {
                 for (j, &n) in grid.harmonics.iter().enumerate() {
                     for i in 0..nd {
@@ -295,7 +314,10 @@ impl Engine {
                             .filter(|&m| m >= 1)
                             .and_then(|m| of(c, i, m));
                         let above = of(c, i, n + 2);
-                        error[at(c, j, i)] += own.max(dip_guard(below, above));
+                        let embedded = own.max(dip_guard(below, above));
+                        error[at(c, j, i)] += cross
+                            .as_ref()
+                            .map_or(embedded, |x| x[at(c, j, i)].bound(embedded));
                     }
                 }
             }
@@ -317,7 +339,7 @@ impl Engine {
     }
 
     /// Gamma on `grid` at resolution `res` (an embedded rule), row-major as the responses.
-    fn embedded_gamma(
+    pub(super) fn embedded_gamma(
         &self,
         grid: &SweepGrid,
         res: &Resolution,

@@ -9,6 +9,7 @@ pub mod body_field;
 pub mod bounded_series;
 mod closed_form;
 pub mod configuration;
+mod cross_section;
 pub mod error_bar;
 pub mod field;
 pub mod grid;
