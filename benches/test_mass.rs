@@ -4,14 +4,15 @@
 //! 1. `generalised`: the six-coordinate kernel alone, the test mass's 1000 default nodes
 //!    against the rotor's 1280 points at one angle, in point-pair interactions per second, on
 //!    each path this CPU supports; beside it, the beam's one-coordinate `modal_sum` on the
-//!    same pairs (force x alone), for the cost of six coordinates in one pass.
+//!    same pairs (force x alone), for the cost of six coordinates in one pass; and the six
+//!    under the Yukawa law on every path, for its share of the Newton rate.
 //! 2. `ligo`: building the engine, the 2f and 3f forces at the default resolution, without and
 //!    with the error bar, and one sample of the QMC's resolution (8 points per axis); on every
 //!    core.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes};
+use gravkernel::low_level::{self as kernel, KernelPath, PackedNodes, YukawaLaw};
 use gravkernel::*;
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -57,6 +58,31 @@ fn bench_generalised(c: &mut Criterion) {
                             black_box(&nodes),
                             black_box(&placed),
                             None,
+                        )
+                    })
+                },
+            );
+        }
+    }
+    // The Yukawa law on the same pairs and paths (alpha = 1, lambda = 0.1 m: every pair's
+    // exponential is evaluated whatever the range), for its share of the Newton rate.
+    let law = YukawaLaw::whole(1.0, 0.1);
+    for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+        if path.is_supported() {
+            group.bench_function(
+                format!(
+                    "six-yukawa/{}/{}x{}",
+                    path.name(),
+                    placed.len(),
+                    nodes.len()
+                ),
+                |b| {
+                    b.iter(|| {
+                        kernel::generalised_sums_with(
+                            path,
+                            black_box(&nodes),
+                            black_box(&placed),
+                            Some(law),
                         )
                     })
                 },

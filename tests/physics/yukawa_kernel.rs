@@ -1,6 +1,7 @@
 //! The Yukawa kernels (docs/design.md#yukawa-interaction): the vector exponential against `f64::exp`, every path
-//! against the reference double loop (fixed cases and proptest), and the Yukawa part as the
-//! whole law less Newton's.
+//! against the reference double loop (fixed cases and proptest), the generalised-coordinate
+//! (test-mass) paths against the portable one, and the Yukawa part as the whole law less
+//! Newton's.
 
 use gravkernel::low_level::*;
 use gravkernel::{DetectorModel, DetectorNodes, PointCloud, Resolution, Setup};
@@ -195,6 +196,62 @@ proptest! {
                 let fast = modal_sum_yukawa_with(path, &packed, &cloud, law);
                 prop_assert!((fast - portable).abs() <= 1e-13 * scale,
                     "{:?}: {} vs {} (scale {})", path, fast, portable, scale);
+            }
+        }
+    }
+}
+
+/// The paper's detector nodes as a rigid body's six coordinates (unit weights): the test
+/// mass's kind of generalised nodes, on a grid the size of the beam.
+fn rigid_nodes(nodes: &DetectorNodes) -> gravkernel::GeneralisedNodes {
+    let mut rigid = gravkernel::GeneralisedNodes::with_coordinates(&gravkernel::RIGID_COORDINATES);
+    for n in 0..nodes.len() {
+        let r = [nodes.x[n], nodes.y[n], nodes.z[n]];
+        rigid.push(
+            r,
+            &[
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [0.0, -r[2], r[1]],
+                [r[2], 0.0, -r[0]],
+                [-r[1], r[0], 0.0],
+            ],
+        );
+    }
+    rigid
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The generalised-coordinate sums (a rigid body's six) under the Yukawa law: every SIMD
+    /// path agrees with the portable one for any geometry and law.
+    #[test]
+    fn simd_yukawa_generalised_paths_agree_with_the_portable_path(
+        angle in 0.0..std::f64::consts::TAU,
+        y in 0.28f64..5.0,
+        alpha in -10.0f64..10.0,
+        log_range in -2.5f64..3.0,
+        newton in prop::bool::ANY,
+    ) {
+        let (nodes, cloud) = paper_nodes_and_bar(angle, y);
+        let rigid = rigid_nodes(&nodes);
+        let range = 10f64.powf(log_range);
+        let law = if newton {
+            YukawaLaw::whole(alpha, range)
+        } else {
+            YukawaLaw::yukawa_part(alpha, range)
+        };
+        let portable = generalised_sums_with(KernelPath::Portable, &rigid, &cloud, Some(law));
+        let scale = generalised_magnitudes(&rigid, &cloud);
+        for path in [KernelPath::Avx2, KernelPath::Avx512] {
+            if path.is_supported() {
+                let fast = generalised_sums_with(path, &rigid, &cloud, Some(law));
+                for ((f, p), s) in fast.iter().zip(&portable).zip(&scale) {
+                    prop_assert!((f - p).abs() <= 1e-13 * s * law.max_abs_factor(),
+                        "{:?}: {} vs {} (scale {})", path, f, p, s);
+                }
             }
         }
     }

@@ -81,8 +81,8 @@
 //! | [`error`], [`limits`] | | the error type; the caps and the cost budget | - |
 //! | `parallel` ([`with_threads`]), [`cancel`] | `pools`, `iter` | thread pools, or the calling thread without the `parallel` feature; cancellation (Ctrl-C) | limits |
 //!
-//! Only the SIMD loops (`kernel/x86.rs`, `kernel/x86_yukawa.rs`, `kernel/x86_field.rs`) may
-//! hold `unsafe` code; the crate denies it elsewhere.
+//! Only the SIMD loops (`kernel/x86.rs`, `kernel/x86_yukawa.rs`, `kernel/x86_field.rs`,
+//! `kernel/x86_field_yukawa.rs`) may hold `unsafe` code; the crate denies it elsewhere.
 //! The flat names re-exported here ([`Engine`], [`Setup`], [`Resolution`], ...) are the API;
 //! the folders say where each lives.
 //!

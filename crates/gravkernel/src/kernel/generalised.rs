@@ -6,17 +6,19 @@
 //! generalised force is G S_k. One pass serves all coordinates: a rigid test mass's six cost
 //! the same pairs as one beam mode. Nodes are taken in blocks of [`LANES`], each lane keeping
 //! its own field sums in a fixed order, so the result does not depend on threads. The
-//! field of a block runs on the SIMD paths of `x86_field` where the CPU has them.
+//! field of a block runs on the SIMD paths of `x86_field` (Newton) and `x86_field_yukawa`
+//! (Yukawa) where the CPU has them.
 
 use super::dispatch::KernelPath;
+use super::exp::exp2_neg;
 use super::packed::{Sources, LANES};
 use super::yukawa::YukawaLaw;
 use crate::detector::GeneralisedNodes;
 use crate::geometry::PointCloud;
 
 /// The generalised sums S_k of `nodes` over `sources` under `law` (Newton when `None`), on
-/// the fastest path this CPU supports (or the one `GRAVKERNEL_KERNEL` names; the Yukawa law
-/// runs on the portable path).
+/// the fastest path this CPU supports (or the one `GRAVKERNEL_KERNEL` names), Newton and
+/// Yukawa alike.
 pub fn generalised_sums(
     nodes: &GeneralisedNodes,
     sources: &PointCloud,
@@ -34,12 +36,21 @@ pub fn generalised_sums_with(
 ) -> Vec<f64> {
     let src = Sources::new(sources);
     if let Some(law) = law {
-        return blocked_sums(nodes, |x, y, z| {
-            portable_block(x, y, z, &src, |r2| {
-                let r = r2.sqrt();
-                law.factor(r) / (r2 * r)
-            })
-        });
+        #[cfg(target_arch = "x86_64")]
+        match path {
+            KernelPath::Avx512 => {
+                if let Some(simd) = super::x86_field_yukawa::Avx512FieldYukawa::detect(&src, law) {
+                    return blocked_sums(nodes, |x, y, z| simd.block(x, y, z, &src));
+                }
+            }
+            KernelPath::Avx2 => {
+                if let Some(simd) = super::x86_field_yukawa::Avx2FieldYukawa::detect(&src, law) {
+                    return blocked_sums(nodes, |x, y, z| simd.block(x, y, z, &src));
+                }
+            }
+            KernelPath::Portable => {}
+        }
+        return blocked_sums(nodes, |x, y, z| portable_yukawa_block(x, y, z, &src, law));
     }
     #[cfg(target_arch = "x86_64")]
     match path {
@@ -86,6 +97,56 @@ fn portable_block(
             gx[l] += s * dx;
             gy[l] += s * dy;
             gz[l] += s * dz;
+        }
+    }
+    [gx, gy, gz]
+}
+
+/// Sources per pass of [`portable_yukawa_block`].
+const PASS: usize = 64;
+
+/// The field of every source at one block of nodes under `law` in plain Rust, in the two
+/// passes of the SIMD loops (`x86_field_yukawa`): per [`PASS`] sources first
+/// y = r log2(e) / lambda and w = m / r^3 (exact sqrt and division), then the factor with
+/// [`exp2_neg`] times w d, lane by lane. One loop with the exponential in it ran at a seventh
+/// of the Newton loop's pairs/s; the split lets the compiler vectorise each pass.
+#[inline(always)]
+fn portable_yukawa_block(
+    nx: &[f64; LANES],
+    ny: &[f64; LANES],
+    nz: &[f64; LANES],
+    src: &Sources<'_>,
+    law: YukawaLaw,
+) -> BlockField {
+    let y_scale = law.inverse_range * std::f64::consts::LOG2_E;
+    let slope = law.alpha * std::f64::consts::LN_2;
+    let (mut ys, mut ws) = ([[0.0f64; LANES]; PASS], [[0.0f64; LANES]; PASS]);
+    let (mut gx, mut gy, mut gz) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
+    for start in (0..src.m.len()).step_by(PASS) {
+        let n = (src.m.len() - start).min(PASS);
+        let (ex, ey, ez) = (
+            &src.x[start..][..n],
+            &src.y[start..][..n],
+            &src.z[start..][..n],
+        );
+        let m = &src.m[start..][..n];
+        for i in 0..n {
+            for l in 0..LANES {
+                let (dx, dy, dz) = (ex[i] - nx[l], ey[i] - ny[l], ez[i] - nz[l]);
+                let r2 = dx * dx + dy * dy + dz * dz;
+                let dist = r2.sqrt();
+                ys[i][l] = dist * y_scale;
+                ws[i][l] = m[i] / (r2 * dist);
+            }
+        }
+        for i in 0..n {
+            for l in 0..LANES {
+                let y = ys[i][l];
+                let s = ws[i][l] * (law.newton + exp2_neg(y) * (law.alpha + slope * y));
+                gx[l] += s * (ex[i] - nx[l]);
+                gy[l] += s * (ey[i] - ny[l]);
+                gz[l] += s * (ez[i] - nz[l]);
+            }
         }
     }
     [gx, gy, gz]

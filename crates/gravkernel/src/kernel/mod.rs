@@ -21,7 +21,8 @@
 //!
 //! Files: `packed` (the padded node layout the loops read), `portable` (the plain-Rust loop,
 //! the reference double loop and the field of a cloud), `x86` (the SIMD loops: with
-//! `x86_yukawa`, the only modules of the crate allowed `unsafe` code), `yukawa` (the Yukawa
+//! `x86_field`, `x86_yukawa` and `x86_field_yukawa`, the only modules of the crate allowed
+//! `unsafe` code), `yukawa` (the Yukawa
 //! parameters and its portable loops), `exp` (the exponential the Yukawa loops evaluate) and
 //! `dispatch` (which path runs).
 //!
@@ -36,6 +37,8 @@ mod portable;
 mod x86;
 #[cfg(target_arch = "x86_64")]
 mod x86_field;
+#[cfg(target_arch = "x86_64")]
+mod x86_field_yukawa;
 #[cfg(target_arch = "x86_64")]
 mod x86_yukawa;
 mod yukawa;

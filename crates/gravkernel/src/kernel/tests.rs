@@ -149,4 +149,26 @@ fn every_generalised_path_matches_the_plain_projection() {
             );
         }
     }
+    // Under the Yukawa law every path, SIMD loops included, is the plain loop of
+    // field_over_g_yukawa to 1e-14 of the terms' magnitudes times the largest factor: ranges
+    // below, at and far above the pairs' distances (0.2 to 0.8 m), the whole force and the
+    // Yukawa part alone, and a range so short that every exponential underflows to 0.
+    for law in [
+        YukawaLaw::whole(0.7, 0.3),
+        YukawaLaw::whole(-1.5, 0.05),
+        YukawaLaw::yukawa_part(2.0, 1.0),
+        YukawaLaw::yukawa_part(1.0, 100.0),
+        YukawaLaw::whole(1.0, 1e-4),
+    ] {
+        let plain = nodes.project(|x, y, z| field_over_g_yukawa([x, y, z], &sources, law));
+        for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+            let fast = generalised_sums_with(path, &nodes, &sources, Some(law));
+            for ((f, p), s) in fast.iter().zip(&plain).zip(&scale) {
+                assert!(
+                    (f - p).abs() <= 1e-14 * s * law.max_abs_factor(),
+                    "{path:?} {law:?}: {f} vs {p} (scale {s})"
+                );
+            }
+        }
+    }
 }

@@ -45,18 +45,18 @@ pub(super) fn avx2_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw
 
 /// Sources per pass: the buffer of y and w (2 x 64 vectors, 8 kB on AVX-512) stays in the L1
 /// cache; 32 and 128 ran as fast on AVX-512, 8 as fast on AVX2.
-const PASS: usize = 64;
+pub(super) const PASS: usize = 64;
 
 /// The law's per-source scalars, made once per call: m newton, m alpha and m alpha ln 2 / N,
 /// so that factor = m newton + e^(-x) (m alpha + m alpha ln 2 / N y) costs two FMAs.
-struct SourceLaw {
-    newton: Vec<f64>,
-    alpha: Vec<f64>,
-    slope: Vec<f64>,
+pub(super) struct SourceLaw {
+    pub(super) newton: Vec<f64>,
+    pub(super) alpha: Vec<f64>,
+    pub(super) slope: Vec<f64>,
 }
 
 impl SourceLaw {
-    fn new(src: &Sources<'_>, law: YukawaLaw, per_octave: f64) -> Self {
+    pub(super) fn new(src: &Sources<'_>, law: YukawaLaw, per_octave: f64) -> Self {
         let scaled = |k: f64| src.m.iter().map(|m| m * k).collect();
         Self {
             newton: scaled(law.newton),
@@ -107,7 +107,7 @@ static SIXTEENTHS_BITS: [u64; 16] = {
 /// -1022), times the degree-6 polynomial 2^(-s/16). Lanes outside `near` are exactly 0.
 #[inline]
 #[target_feature(enable = "avx512f")]
-fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
+pub(super) fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
     let mut p = _mm512_set1_pd(EXP2_NEG_SIXTEENTHS[0]);
     for c in &EXP2_NEG_SIXTEENTHS[1..] {
         p = _mm512_fmadd_pd(p, s, _mm512_set1_pd(*c));
@@ -129,7 +129,7 @@ fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
 /// exponent bits (normal where `near` is set, 0 elsewhere) times the degree-11 polynomial.
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn exp2_avx2(t: __m256d, s: __m256d, near: __m256d) -> __m256d {
+pub(super) fn exp2_avx2(t: __m256d, s: __m256d, near: __m256d) -> __m256d {
     let mut p = _mm256_set1_pd(EXP2_NEG[0]);
     for c in &EXP2_NEG[1..] {
         p = _mm256_fmadd_pd(p, s, _mm256_set1_pd(*c));
