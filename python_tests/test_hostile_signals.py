@@ -428,6 +428,7 @@ def test_ctrl_c_ends_api_work_within_a_second(case: str, child_factory: Any) -> 
 
 THREAD_COUNT = f"""
 import json
+import time
 import gravpy
 from gravpy import AxisRule, Resolution
 
@@ -438,6 +439,18 @@ coarse = Resolution.default().replace(angles=16, bar_length=AxisRule(2, 3), bar_
 def threads():
     with open("/proc/self/status") as fh:
         return next(int(line.split()[1]) for line in fh if line.startswith("Threads:"))
+
+def settled(at_most=None):
+    # A joined thread may stay listed for a moment (more so on a busy machine): the count once
+    # it stops changing, or once it is at most `at_most`, within 5 s.
+    deadline = time.monotonic() + 5.0
+    last = None
+    while True:
+        n = threads()
+        if time.monotonic() > deadline or (n == last and (at_most is None or n <= at_most)):
+            return n
+        last = n
+        time.sleep(0.05)
 
 def one(n):
     gravpy.sweep(d0=0.3, configs=["CCW-CW"], harmonics=[2], resolution=coarse, threads=n)
@@ -451,7 +464,7 @@ for rounds in range(2):
         peak = max(peak, threads())
         if peak - base > {MAX_EXTRA_THREADS}:
             break  # unbounded: stop before the machine runs out of threads
-    after.append(threads())
+    after.append(settled(after[0] if after else None))
     if n < {THREAD_COUNTS}:
         break
 print(json.dumps({{"base": base, "peak": peak, "last": n, "after": after}}))

@@ -99,7 +99,8 @@ def test_docstring_example_runs() -> None:
 
 def test_readme_names_the_plot_extra() -> None:
     text = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert 'pip install "gravpy[plot]"' in text or "pip install \".[plot]\"" in text
+    # From a checkout, never by name: "gravpy" on the package index is another project.
+    assert "pip install \".[plot]\"" in text and 'pip install "gravpy[plot]"' not in text
     python = text.split("```python", 1)[1].split("```", 1)[0]
     assert "[plot]" in python  # the snippet that draws a figure says what it needs
 
