@@ -1,6 +1,6 @@
 //! The Yukawa interaction (docs/design.md#yukawa-interaction) against its exact results: the
 //! force between two uniform spheres (the closed form with Phi(x) = 3 (x cosh x - sinh x) /
-//! x^3), alpha times Newton as lambda -> infinity, linearity in alpha, nothing as lambda -> 0,
+//! x^3), with point clouds and with a rigid test-mass sphere, alpha times Newton as lambda -> infinity, linearity in alpha, nothing as lambda -> 0,
 //! pure Newton unchanged bit for bit, the closed-form bar models against the point model, and
 //! a range too short for the rules refused.
 
@@ -271,5 +271,84 @@ fn a_range_the_rules_cannot_resolve_is_refused_naming_yukawa_range() {
         };
         let err = setup.validate().unwrap_err().to_string();
         assert!(err.starts_with(field), "{err}");
+    }
+}
+
+/// A rigid test mass under the Yukawa law (its six-coordinate kernel): a uniform sphere pulled
+/// by a point mass orbiting beside it feels G M m p / |p|^3 [1 + alpha (1 + r/lambda)
+/// e^(-r/lambda) Phi(R/lambda)] (the sphere's form factor; the point's is 1) towards the point
+/// at p, and no torque about its centre, at every angle of the turn, to 1e-10. The sphere's
+/// rule is raised on every coordinate (its radial order against e^(r/lambda) across it).
+#[test]
+fn a_test_mass_sphere_matches_the_yukawa_closed_form_to_1e_10() {
+    use std::sync::atomic::AtomicBool;
+    let (radius, mass, m) = (0.1, 10.0, 0.5);
+    let rotor = Body {
+        shape: BodyShape::Points(PointCloud {
+            x: vec![0.05],
+            y: vec![0.0],
+            z: vec![0.02],
+            m: vec![m],
+        }),
+        x: 0.03,
+        y: 0.0,
+        z: 0.01,
+        phase_offset: 0.0,
+    };
+    let raised = Resolution {
+        detector: DetectorRule {
+            length: AxisRule::new(1, 14),
+            width: AxisRule::new(1, 24),
+            height: AxisRule::new(48, 1),
+        },
+        ..Resolution::test_mass()
+    };
+    let d0 = 0.22;
+    for (alpha, lambda) in [(0.7, 0.05), (-1.3, 0.2), (2.0, 1.0)] {
+        let setup = TestMassSetup {
+            test_mass: TestMass {
+                shape: TestMassShape::Sphere { radius },
+                mass,
+            },
+            bodies: vec![rotor.clone()],
+            gravitational_constant: G_CODATA_2018,
+            yukawa: Some(Yukawa {
+                alpha,
+                range: lambda,
+            }),
+        };
+        let engine = TestMassEngine::new(setup.clone(), raised).unwrap();
+        let samples = engine
+            .samples_cancellable(d0, &AtomicBool::new(false))
+            .unwrap();
+        let mut worst = (0.0f64, 0.0f64);
+        for (j, s) in samples[0].iter().enumerate() {
+            let angle = std::f64::consts::TAU * j as f64 / raised.angles as f64;
+            let mut placed = PointCloud::default();
+            setup.bodies[0].point_cloud(&raised.body).place_into(
+                angle,
+                gravkernel::nalgebra::Vector3::from(setup.centre(0, d0)),
+                &mut placed,
+            );
+            let p = [placed.x[0], placed.y[0], placed.z[0]];
+            let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            let factor = 1.0
+                + alpha * (1.0 + r / lambda) * (-r / lambda).exp() * form_factor(radius / lambda);
+            let exact = p.map(|c| G_CODATA_2018 * mass * m * c / r.powi(3) * factor);
+            let size = G_CODATA_2018 * mass * m / (r * r);
+            let force_off = (0..3)
+                .map(|a| (s[a] - exact[a]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let torque = (3..6).map(|a| s[a] * s[a]).sum::<f64>().sqrt();
+            worst.0 = worst.0.max(force_off / size);
+            worst.1 = worst.1.max(torque / (size * radius));
+        }
+        assert!(
+            worst.0 < 1e-10 && worst.1 < 1e-10,
+            "alpha = {alpha}, lambda = {lambda}: force off by {:e}, torque {:e}",
+            worst.0,
+            worst.1
+        );
     }
 }
