@@ -220,6 +220,22 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "gravpy", *args], capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.parametrize("path", sorted((ROOT / "examples" / "setups").glob("*.toml")), ids=lambda p: p.name)
+def test_the_command_an_example_file_shows_runs(path: Path) -> None:
+    """Each shipped setup's header names the command that computes its numbers: it must be
+    one the CLI takes (a positional file and --harmonics once stood there and exited 2)."""
+    import shlex
+
+    commands = [line[1:].strip() for line in path.read_text(encoding="utf-8").splitlines()
+                if line.startswith("#") and line[1:].strip().startswith("gravpy ")]
+    assert commands, f"{path.name} shows no gravpy command"
+    for command in commands:
+        args = shlex.split(command)[1:]
+        p = subprocess.run([sys.executable, "-m", "gravpy", *args], capture_output=True, text=True,
+                           timeout=120, cwd=ROOT)
+        assert p.returncode == 0, (command, p.stderr)
+
+
 def test_force_json_gives_force_and_torque_per_axis() -> None:
     p = _cli("force", "--setup", str(LIGO), "--d0", str(LIGO_D0), "--harmonic", "2", "--harmonic", "3",
              "--config", "CCW", "--rotor-frequency", "5", "--arm-length", "4000", "--json")

@@ -1,8 +1,9 @@
 //! The Yukawa interaction (docs/design.md#yukawa-interaction) against its exact results: the
 //! force between two uniform spheres (the closed form with Phi(x) = 3 (x cosh x - sinh x) /
-//! x^3), with point clouds and with a rigid test-mass sphere, alpha times Newton as lambda -> infinity, linearity in alpha, nothing as lambda -> 0,
-//! pure Newton unchanged bit for bit, the closed-form bar models against the point model, and
-//! a range too short for the rules refused.
+//! x^3), with point clouds and with a rigid test-mass sphere, alpha times Newton as
+//! lambda -> infinity, linearity in alpha, nothing as lambda -> 0, pure Newton unchanged bit
+//! for bit, the closed-form bar models against the point model, and a range too short for the
+//! rules refused.
 
 use gravkernel::limits::Budget;
 use gravkernel::numerics::quadrature::gauss_legendre;
