@@ -55,7 +55,7 @@ def test_the_default_error_bar_covers_every_regime(summary: Summary) -> None:
 
 
 def test_the_default_error_bar_is_as_tight_as_the_contract_asks(summary: Summary) -> None:
-    """5.7 and 1.3 % on this seed (11 and 3.9 % before the bars' cross-section was measured
+    """6.7 and 1.3 % on this seed (11 and 3.9 % before the bars' cross-section was measured
     directly: docs/design.md#error-model, "The contract")."""
     assert summary.median_ratio <= MAX_MEDIAN_RATIO, format_summary(summary)
     assert summary.above_1000 <= MAX_FRACTION_ABOVE_1000, format_summary(summary)
@@ -111,3 +111,53 @@ def test_convergence_with_its_defaults_warns_only_about_the_resolution_under_stu
                            text=True, timeout=300)
     assert shown.returncode == 0, shown.stderr
     assert "warning" not in shown.stderr, shown.stderr
+
+
+def _bar_over_error(setup: gravpy.Setup, d0: float, gap: float, harmonics: list[int], config: str,
+                    base: gravpy.Resolution) -> tuple[np.ndarray, np.ndarray]:
+    """The default bar over the error against the study's two references, and the references'
+    own disagreement over the error, per harmonic."""
+    from _error_bar_study import Case, reference_resolution
+
+    def run(res: gravpy.Resolution, bar: bool) -> gravpy.SweepResult:
+        return gravpy.sweep(setup, [d0], configs=[config], harmonics=harmonics, resolution=res,
+                            force=True, error_bar=bar, threads=1)
+
+    r = run(base, True)
+    case = Case(setup, d0, gap, "one bar" if len(setup.bars) == 1 else "two bars")
+    ref = [run(reference_resolution(base, case, k, 1024), False).gamma[0, :, 0] for k in (1, 2)]
+    err = np.abs(r.gamma[0, :, 0] - ref[1])
+    return r.gamma_error[0, :, 0] / err, np.abs(ref[0] - ref[1]) / err
+
+
+def test_a_cross_section_of_one_point_on_one_axis_keeps_the_embedded_bar() -> None:
+    """A hostile review's case outside the contract's draws: bars of 3 x 1 points across, whose
+    one-point axis the first embedded rule keeps, so the cross-section check could not see it
+    (the bar was 0.63 of the error at n = 8)."""
+    detector = gravpy.paper_setup().detector
+    bar = gravpy.Bar(length=0.3142, width=0.1206, height=0.1255, mass=3.214, x=0.6086, z=0.0,
+                     phase_offset_deg=-2.746)
+    setup = gravpy.Setup(detector=detector, bars=(bar,))
+    base = gravpy.Resolution.default().replace(model="1d", bar_height=gravpy.AxisRule(1, 1))
+    ratio, uncertain = _bar_over_error(setup, max(setup.min_distances()) + 0.684, 0.684, [6, 8, 10],
+                                       "CCW", base)
+    assert np.all(uncertain < 0.1), uncertain
+    assert np.all(ratio >= 1.0), ratio
+
+
+def test_near_contact_the_carrier_must_itself_be_resolved() -> None:
+    """A hostile review's case: two bars 4.4 mm from the detector, where the carrier's share of
+    the first embedded change fell under a tenth by coincidence while its X was an eighth of the
+    full rule's (the bar was 0.91 of the error at n = 1)."""
+    detector = gravpy.paper_setup().detector
+    bars = (
+        gravpy.Bar(length=0.07809647158291294, width=0.13318338433394164, height=0.048826605077236455,
+                   mass=5.691518854571354, x=0.13433314745583635, z=0.0, phase_offset_deg=18.2548737344966),
+        gravpy.Bar(length=0.1776798087066408, width=0.10270389605745377, height=0.09075605774636854,
+                   mass=5.378591124488648, x=0.8656668525441636, z=0.012762073399136473,
+                   phase_offset_deg=9.106773617207637, eccentricity_x=0.0019193684391002341),
+    )
+    setup = gravpy.Setup(detector=detector, bars=bars)
+    ratio, uncertain = _bar_over_error(setup, 0.1129293371183934, 0.0044, list(range(1, 17)), "CCW-CCW",
+                                       gravpy.Resolution.default().replace(model="1d"))
+    assert uncertain[0] < 0.1 and ratio[0] >= 1.0, (ratio[0], uncertain[0])

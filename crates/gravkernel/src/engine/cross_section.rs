@@ -18,14 +18,20 @@
 //! length as one cell of [`CARRIER_BAR_ORDER`] points, the detector's length as
 //! [`CARRIER_DETECTOR_CELLS`] cells of its order, the bodies at one point, whose terms cancel
 //! in every difference, and as few of the resolution's angles as keep the harmonics asked for
-//! within a quarter of them): three sweeps at a few per cent of the full one's cost. The
-//! carrier
-//! stands in for the full rule where the cross-section's step that the first embedded rule
-//! takes, measured on the carrier, is the first embedded change: where the part r of that
+//! within a quarter of them): four sweeps at a few per cent of the full one's cost. The
+//! carrier stands in for the full rule where the cross-section's step that the first embedded
+//! rule takes, measured on the carrier, is the first embedded change: where the part r of that
 //! change it leaves unexplained is at most [`CROSS_SECTION_MATCH`] (the other axes are
-//! converged and the carrier carries the bars' field), the quadrature part is at most
-//! SAFETY X plus r times the embedded rules' estimate. Elsewhere (near contact, bodies, the
-//! detector's cross-section) the embedded estimate stands.
+//! converged), and where the carrier itself carries the bars' field (a fourth sweep, the
+//! carrier with its bars' length and the detector's length refined, moves Gamma by at most
+//! [`CARRIER_RESOLVED`] of it), the quadrature part is at most SAFETY X plus r times the
+//! embedded rules' estimate. Elsewhere the embedded estimate stands: near contact, where the
+//! carrier's coarse length rules miss the field (there r alone once fell under a tenth by
+//! coincidence while the carrier's X was an eighth of the full rule's, a bar at 0.91 of the
+//! error), where bodies or the detector's cross-section make the first change, and where a
+//! cross-section axis of the bars has one point (the first embedded rule keeps that axis, so
+//! the check could not see it, while its own error reaches X only through a step of one to
+//! two points, which misses the same terms: a bar at 0.63 of the error at n = 8).
 
 use super::error_bar::{lower, QUADRATURE_SAFETY};
 use super::grid::SweepGrid;
@@ -51,6 +57,12 @@ pub const CARRIER_DETECTOR_CELLS: usize = 2;
 /// direct measurement to be used: a tenth, as [`super::error_bar::ASYMPTOTIC`].
 pub const CROSS_SECTION_MATCH: f64 = 0.1;
 
+/// Largest change of the carrier's Gamma, relative to it, when its bars' length gets two
+/// Gauss points more and the detector's length twice the cells: where the carrier moves more,
+/// its coarse length rules do not carry the bars' field (near contact) and its X does not
+/// stand for the full rule's.
+pub const CARRIER_RESOLVED: f64 = 0.01;
+
 /// The cross-section's check at one entry (configuration, harmonic, distance).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct CrossSection {
@@ -60,13 +72,17 @@ pub(super) struct CrossSection {
     /// delta_x the carrier's when only the bars' cross-section takes the same step (infinite
     /// where delta_1 is zero).
     pub unexplained: f64,
+    /// |Gamma(carrier with finer lengths) - Gamma(carrier)| / |Gamma(carrier)| (infinite where
+    /// the carrier's Gamma is zero).
+    pub carrier_change: f64,
 }
 
 impl CrossSection {
     /// The quadrature part of the bar from the embedded rules' estimate `embedded`: at most
-    /// SAFETY X + r `embedded` where the cross-section explains the first embedded change.
+    /// SAFETY X + r `embedded` where the cross-section explains the first embedded change and
+    /// the carrier is resolved.
     pub fn bound(&self, embedded: f64) -> f64 {
-        if self.unexplained <= CROSS_SECTION_MATCH {
+        if self.unexplained <= CROSS_SECTION_MATCH && self.carrier_change <= CARRIER_RESOLVED {
             embedded.min(QUADRATURE_SAFETY * self.direct + self.unexplained * embedded)
         } else {
             embedded
@@ -75,13 +91,14 @@ impl CrossSection {
 }
 
 /// The carrier rules of `res` for harmonics up to `max_n`: the bars' cross-section as the
-/// first embedded rule takes it, as `res` has it, and one Gauss point finer per cell. `None`
-/// where there is nothing to measure: bars that are not point masses (the prism and the rod
-/// are exact across), a cross-section of one point on each axis, or a finer rule past the
-/// resolution's limits.
-pub(super) fn carrier_rules(res: &Resolution, max_n: usize) -> Option<[Resolution; 3]> {
+/// first embedded rule takes it, as `res` has it, and one Gauss point finer per cell; then the
+/// carrier with its lengths refined (the bars' two Gauss points more, the detector's twice the
+/// cells). `None` where there is nothing to measure or the check cannot see it: bars that are
+/// not point masses (the prism and the rod are exact across), a cross-section axis of one
+/// point (the first embedded rule keeps it), or a finer rule past the resolution's limits.
+pub(super) fn carrier_rules(res: &Resolution, max_n: usize) -> Option<[Resolution; 4]> {
     let (width, height) = (res.bar.width, res.bar.height);
-    if res.bar_model != BarModel::Points || (lower(width) == width && lower(height) == height) {
+    if res.bar_model != BarModel::Points || lower(width) == width || lower(height) == height {
         return None;
     }
     let mut carrier = *res;
@@ -109,7 +126,14 @@ pub(super) fn carrier_rules(res: &Resolution, max_n: usize) -> Option<[Resolutio
     fine.bar.width = finer(width);
     fine.bar.height = finer(height);
     fine.validate().ok()?;
-    Some([coarse, carrier, fine])
+    let mut lengths = carrier;
+    lengths.bar.length = AxisRule::new(carrier.bar.length.cells, carrier.bar.length.order + 2);
+    lengths.detector.length = AxisRule::new(
+        2 * carrier.detector.length.cells,
+        carrier.detector.length.order,
+    );
+    lengths.validate().ok()?;
+    Some([coarse, carrier, fine, lengths])
 }
 
 impl Engine {
@@ -128,12 +152,13 @@ impl Engine {
         cancel: &AtomicBool,
     ) -> Result<Option<Vec<CrossSection>>> {
         let max_n = grid.harmonics.iter().copied().max().unwrap_or(0);
-        let Some([coarse, carrier, fine]) = carrier_rules(&self.resolution, max_n) else {
+        let Some([coarse, carrier, fine, lengths]) = carrier_rules(&self.resolution, max_n) else {
             return Ok(None);
         };
         let at_coarse = self.embedded_gamma(grid, &coarse, mode, cancel)?;
         let at_carrier = self.embedded_gamma(grid, &carrier, mode, cancel)?;
         let at_fine = self.embedded_gamma(grid, &fine, mode, cancel)?;
+        let at_lengths = self.embedded_gamma(grid, &lengths, mode, cancel)?;
         Ok(Some(
             (0..full.len())
                 .map(|e| {
@@ -143,6 +168,11 @@ impl Engine {
                         direct: (at_fine[e] - at_carrier[e]).norm(),
                         unexplained: if first.norm() > 0.0 {
                             (first - step).norm() / first.norm()
+                        } else {
+                            f64::INFINITY
+                        },
+                        carrier_change: if at_carrier[e].norm() > 0.0 {
+                            (at_lengths[e] - at_carrier[e]).norm() / at_carrier[e].norm()
                         } else {
                             f64::INFINITY
                         },
@@ -162,17 +192,25 @@ mod tests {
         let explained = CrossSection {
             direct: 1e-9,
             unexplained: 0.01,
+            carrier_change: 1e-4,
         };
         // The cross-section explains the change: SAFETY X plus the unexplained share.
         let want = QUADRATURE_SAFETY * 1e-9 + 0.01 * 1e-6;
         assert!((explained.bound(1e-6) - want).abs() < 1e-22);
         // Never above the embedded estimate.
         assert_eq!(explained.bound(1e-9), 1e-9);
-        // Not explained (or no first change at all): the embedded estimate.
-        for unexplained in [0.5, f64::INFINITY] {
+        // Not explained (or no first change at all), or a carrier that its own refinement
+        // moves (near contact): the embedded estimate.
+        for (unexplained, carrier_change) in [
+            (0.5, 1e-4),
+            (f64::INFINITY, 1e-4),
+            (0.01, 0.02),
+            (0.01, f64::INFINITY),
+        ] {
             let check = CrossSection {
                 direct: 0.0,
                 unexplained,
+                carrier_change,
             };
             assert_eq!(check.bound(1e-6), 1e-6);
         }
@@ -181,7 +219,7 @@ mod tests {
     #[test]
     fn the_carrier_is_cheap_and_steps_only_the_bars_cross_section() {
         let res = Resolution::converged();
-        let [coarse, carrier, fine] = carrier_rules(&res, 8).unwrap();
+        let [coarse, carrier, fine, lengths] = carrier_rules(&res, 8).unwrap();
         assert_eq!(carrier.bar.length, AxisRule::new(1, CARRIER_BAR_ORDER));
         assert_eq!(
             carrier.detector.length,
@@ -199,22 +237,43 @@ mod tests {
                 (carrier.bar.length, carrier.detector, carrier.angles)
             );
         }
-        // The carrier's three sweeps cost a few per cent of the full rule's: as few angles as
+        // The resolution check refines the carrier's lengths only.
+        assert_eq!(lengths.bar.length, AxisRule::new(1, CARRIER_BAR_ORDER + 2));
+        assert_eq!(
+            lengths.detector.length,
+            AxisRule::new(2 * CARRIER_DETECTOR_CELLS, res.detector.length.order)
+        );
+        assert_eq!(
+            (lengths.bar.width, lengths.bar.height, lengths.angles),
+            (carrier.bar.width, carrier.bar.height, carrier.angles)
+        );
+        // The carrier's four sweeps cost a few per cent of the full rule's: as few angles as
         // keep the harmonics within a quarter of them (32 of 64 for n <= 8, 16 for n <= 4,
         // all 64 beyond n = 8).
         assert_eq!(carrier.angles, res.angles / 2);
         let angles = |n: usize| carrier_rules(&res, n).unwrap()[1].angles;
         assert_eq!([angles(4), angles(9), angles(17)], [16, 64, 64]);
         let pairs = |r: &Resolution| (r.bar.points() * r.detector_nodes() * r.angles) as f64;
-        let cost: f64 = [coarse, carrier, fine].iter().map(pairs).sum::<f64>() / pairs(&res);
-        assert!(cost < 0.015, "{cost}");
-        // Nothing to measure: exact bars, or a cross-section of one point.
+        let cost: f64 = [coarse, carrier, fine, lengths]
+            .iter()
+            .map(pairs)
+            .sum::<f64>()
+            / pairs(&res);
+        assert!(cost < 0.03, "{cost}");
+        // Nothing to measure, or nothing the check can see: exact bars, or a cross-section
+        // axis of one point (the first embedded rule keeps it).
         let mut prism = res;
         prism.bar_model = BarModel::Prism;
         assert!(carrier_rules(&prism, 8).is_none());
-        let mut thin = res;
-        thin.bar.width = AxisRule::new(1, 1);
-        thin.bar.height = AxisRule::new(1, 1);
-        assert!(carrier_rules(&thin, 8).is_none());
+        for one_point in [(true, true), (true, false), (false, true)] {
+            let mut thin = res;
+            if one_point.0 {
+                thin.bar.width = AxisRule::new(1, 1);
+            }
+            if one_point.1 {
+                thin.bar.height = AxisRule::new(1, 1);
+            }
+            assert!(carrier_rules(&thin, 8).is_none(), "{one_point:?}");
+        }
     }
 }

@@ -158,8 +158,8 @@ impl Engine {
     /// The error bar of `responses`, the responses of `sweep` on `grid` with `mode` (its
     /// round-off part from [`Engine::sample_roundoff`] over the grid's distances). With `quadrature`
     /// the embedded-rule indicator is included (two coarser sweeps and, for bars of point
-    /// masses, three carrier sweeps of their cross-section: together about a tenth of the
-    /// cost); without it, only round-off and aliasing (for a caller that refines every axis
+    /// masses, four carrier sweeps of their cross-section: together about a tenth of the
+    /// default sweep's cost, a fifth of the line model's); without it, only round-off and aliasing (for a caller that refines every axis
     /// itself).
     ///
     /// # Errors

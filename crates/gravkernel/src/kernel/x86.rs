@@ -1,7 +1,8 @@
 //! The x86-64 SIMD paths, AVX-512F and AVX2 + FMA, behind safe entry points that check the
 //! CPU first.
 //!
-//! The only module of gravkernel allowed `unsafe` code (the crate denies it everywhere else):
+//! With `x86_field`, `x86_yukawa` and `x86_field_yukawa`, the only modules of gravkernel
+//! allowed `unsafe` code (the crate denies it everywhere else):
 //! the `#[target_feature]` functions and the unaligned vector loads and stores they make.
 #![allow(unsafe_code)]
 

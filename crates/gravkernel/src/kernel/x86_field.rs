@@ -3,7 +3,8 @@
 //! same arithmetic as the modal loops of `x86` (AVX-512F: `vrsqrt14pd` refined by a short
 //! series, a relative error of a few 1e-16; AVX2: exact square root and division).
 //!
-//! With `x86` and `x86_yukawa`, the only modules of gravkernel allowed `unsafe` code.
+//! With `x86`, `x86_yukawa` and `x86_field_yukawa`, the only modules of gravkernel allowed
+//! `unsafe` code.
 #![allow(unsafe_code)]
 
 use super::packed::{Sources, LANES};

@@ -55,6 +55,7 @@ impl Avx512FieldYukawa {
         z: &[f64; LANES],
         src: &Sources<'_>,
     ) -> BlockField {
+        debug_assert_eq!(src.m.len(), self.per_source.newton.len(), "not its sources");
         // SAFETY: the value exists only where the CPU supports AVX-512F.
         unsafe { field_yukawa_avx512(x, y, z, src, self) }
     }
@@ -78,6 +79,7 @@ impl Avx2FieldYukawa {
         z: &[f64; LANES],
         src: &Sources<'_>,
     ) -> BlockField {
+        debug_assert_eq!(src.m.len(), self.per_source.newton.len(), "not its sources");
         // SAFETY: the value exists only where the CPU supports AVX2 and FMA.
         unsafe { field_yukawa_avx2(x, y, z, src, self) }
     }

@@ -10,8 +10,9 @@
 //! has the measurements). Split, each pass's chain is short and the passes fill the vector
 //! pipes.
 //!
-//! With `x86`, the only modules of gravkernel allowed `unsafe` code: the `#[target_feature]`
-//! functions and the unaligned vector loads and stores they make.
+//! With `x86`, `x86_field` and `x86_field_yukawa`, the only modules of gravkernel allowed
+//! `unsafe` code: the `#[target_feature]` functions and the unaligned vector loads and stores
+//! they make.
 #![allow(unsafe_code)]
 
 use super::exp::{EXP2_NEG, EXP2_NEG_SIXTEENTHS, EXP_UNDERFLOW, LOG2_E_LO, SHIFTER};
