@@ -47,46 +47,28 @@ fn bench_generalised(c: &mut Criterion) {
     let mut group = c.benchmark_group("generalised");
     group.measurement_time(Duration::from_secs(3));
     group.throughput(Throughput::Elements(pairs));
-    for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
-        if path.is_supported() {
-            group.bench_function(
-                format!("six/{}/{}x{}", path.name(), placed.len(), nodes.len()),
-                |b| {
-                    b.iter(|| {
-                        kernel::generalised_sums_with(
-                            path,
-                            black_box(&nodes),
-                            black_box(&placed),
-                            None,
-                        )
-                    })
-                },
-            );
-        }
-    }
-    // The Yukawa law on the same pairs and paths (alpha = 1, lambda = 0.1 m: every pair's
-    // exponential is evaluated whatever the range), for its share of the Newton rate.
-    let law = YukawaLaw::whole(1.0, 0.1);
-    for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
-        if path.is_supported() {
-            group.bench_function(
-                format!(
-                    "six-yukawa/{}/{}x{}",
-                    path.name(),
-                    placed.len(),
-                    nodes.len()
-                ),
-                |b| {
-                    b.iter(|| {
-                        kernel::generalised_sums_with(
-                            path,
-                            black_box(&nodes),
-                            black_box(&placed),
-                            Some(law),
-                        )
-                    })
-                },
-            );
+    // Newton, then the Yukawa law on the same pairs and paths (alpha = 1, lambda = 0.1 m:
+    // every pair's exponential is evaluated whatever the range), for its share of the rate.
+    for (kind, law) in [
+        ("six", None),
+        ("six-yukawa", Some(YukawaLaw::whole(1.0, 0.1))),
+    ] {
+        for path in [KernelPath::Portable, KernelPath::Avx2, KernelPath::Avx512] {
+            if path.is_supported() {
+                group.bench_function(
+                    format!("{kind}/{}/{}x{}", path.name(), placed.len(), nodes.len()),
+                    |b| {
+                        b.iter(|| {
+                            kernel::generalised_sums_with(
+                                path,
+                                black_box(&nodes),
+                                black_box(&placed),
+                                law,
+                            )
+                        })
+                    },
+                );
+            }
         }
     }
     let force_x = PackedNodes::new(&nodes.coordinate(0));

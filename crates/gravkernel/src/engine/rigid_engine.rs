@@ -151,16 +151,6 @@ impl TestMassEngine {
         &self.orbits
     }
 
-    /// The test mass's coordinates, in pieces.
-    pub(super) fn pieces(&self) -> &[GeneralisedNodes] {
-        &self.pieces
-    }
-
-    /// The Yukawa law, if any.
-    pub(super) fn law(&self) -> Option<YukawaLaw> {
-        self.law
-    }
-
     /// Names of the six coordinates, in order.
     pub fn coordinate_names(&self) -> [&'static str; 6] {
         RIGID_COORDINATES
@@ -216,6 +206,61 @@ impl TestMassEngine {
             .check(self.estimated_interactions(distances), &breakdown)
     }
 
+    /// The six generalised forces (N, N m) on the test mass of `cloud`, rotor `k`'s point
+    /// masses in its own frame, turned to phi_j = 2 pi j / `n` at `d0` (`placed` is scratch);
+    /// zeros once `cancel` is set.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn cloud_force(
+        &self,
+        cloud: &PointCloud,
+        k: usize,
+        j: usize,
+        n: usize,
+        d0: f64,
+        placed: &mut PointCloud,
+        cancel: &AtomicBool,
+    ) -> Rigid<f64> {
+        let mut total = [0.0; 6];
+        if cancel.load(Ordering::Relaxed) {
+            return total;
+        }
+        let angle = std::f64::consts::TAU * j as f64 / n as f64;
+        cloud.place_into(angle, Vector3::from(self.setup.centre(k, d0)), placed);
+        for piece in &self.pieces {
+            if cancel.load(Ordering::Relaxed) {
+                return total;
+            }
+            let sums = kernel::generalised_sums(piece, placed, self.law);
+            for (t, s) in total.iter_mut().zip(sums) {
+                *t += s;
+            }
+        }
+        let g = self.setup.gravitational_constant;
+        total.map(|t| g * t)
+    }
+
+    /// [`Error::Interrupted`] when `cancel` was set while `values` were computed, else
+    /// [`Error::NonFinite`] naming the rotor (`rotor(task)`) of the first value that is not
+    /// finite.
+    pub(super) fn check_forces(
+        &self,
+        values: &[Rigid<f64>],
+        rotor: impl Fn(usize) -> usize,
+        d0: f64,
+        cancel: &AtomicBool,
+    ) -> Result<()> {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
+        match values.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
+            Some(t) => Err(Error::NonFinite(format!(
+                "the force on the test mass from {} at d0 = {d0} m is not finite",
+                self.setup.rotor_label(rotor(t))
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// The six generalised forces of each rotor at its angles phi_j = 2 pi j / N at `d0`:
     /// `samples[k][j]`, N and N m; stops with [`Error::Interrupted`] soon after `cancel`.
     pub fn samples_cancellable(
@@ -231,38 +276,13 @@ impl TestMassEngine {
             .enumerate()
             .flat_map(|(k, &m)| (0..m).map(move |j| (k, j)))
             .collect();
-        let g = self.setup.gravitational_constant;
         let values: Vec<Rigid<f64>> = tasks
             .par_iter()
             .map_init(PointCloud::default, |placed, &(k, j)| {
-                let mut total = [0.0; 6];
-                if cancel.load(Ordering::Relaxed) {
-                    return total;
-                }
-                let angle = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-                let centre = Vector3::from(self.setup.centre(k, d0));
-                self.clouds[k].place_into(angle, centre, placed);
-                for piece in &self.pieces {
-                    if cancel.load(Ordering::Relaxed) {
-                        return total;
-                    }
-                    let sums = kernel::generalised_sums(piece, placed, self.law);
-                    for (t, s) in total.iter_mut().zip(sums) {
-                        *t += s;
-                    }
-                }
-                total.map(|t| g * t)
+                self.cloud_force(&self.clouds[k], k, j, n, d0, placed, cancel)
             })
             .collect();
-        if cancel.load(Ordering::Relaxed) {
-            return Err(Error::Interrupted);
-        }
-        if let Some(j) = values.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
-            return Err(Error::NonFinite(format!(
-                "the force on the test mass from {} at d0 = {d0} m is not finite",
-                self.setup.rotor_label(tasks[j].0)
-            )));
-        }
+        self.check_forces(&values, |t| tasks[t].0, d0, cancel)?;
         let mut samples = Vec::with_capacity(computed.len());
         let mut start = 0;
         for &m in &computed {

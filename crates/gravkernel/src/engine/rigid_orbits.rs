@@ -10,14 +10,12 @@
 //! below |P_n| times their size, which is what the aliasing part of the bar bounds.
 
 use super::rigid_engine::{Rigid, TestMassEngine};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::geometry::{PartOrbit, PointCloud};
-use crate::kernel;
 use crate::numerics::harmonics;
 use crate::parallel::iter::*;
-use nalgebra::Vector3;
 use num_complex::Complex64;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 /// Harmonics below Nyquist whose size sets the aliasing part of the bar.
 const TAIL_HARMONICS: usize = 4;
@@ -135,38 +133,14 @@ impl TestMassEngine {
                 })
             })
             .collect();
-        let g = self.setup().gravitational_constant;
         let values: Vec<Rigid<f64>> = tasks
             .par_iter()
             .map_init(PointCloud::default, |placed, &(k, o, j)| {
-                let mut total = [0.0; 6];
-                if cancel.load(Ordering::Relaxed) {
-                    return total;
-                }
-                let angle = std::f64::consts::TAU * j as f64 / n as f64;
-                let centre = Vector3::from(self.setup().centre(k, d0));
-                self.orbits()[k][o].cloud.place_into(angle, centre, placed);
-                for piece in self.pieces() {
-                    if cancel.load(Ordering::Relaxed) {
-                        return total;
-                    }
-                    let sums = kernel::generalised_sums(piece, placed, self.law());
-                    for (t, s) in total.iter_mut().zip(sums) {
-                        *t += s;
-                    }
-                }
-                total.map(|t| g * t)
+                let cloud = &self.orbits()[k][o].cloud;
+                self.cloud_force(cloud, k, j, n, d0, placed, cancel)
             })
             .collect();
-        if cancel.load(Ordering::Relaxed) {
-            return Err(Error::Interrupted);
-        }
-        if let Some(j) = values.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
-            return Err(Error::NonFinite(format!(
-                "the force on the test mass from {} at d0 = {d0} m is not finite",
-                self.setup().rotor_label(tasks[j].0)
-            )));
-        }
+        self.check_forces(&values, |t| tasks[t].0, d0, cancel)?;
         let rotor_halves = self.computed_angles();
         let mut start = 0;
         let mut out = Vec::with_capacity(self.orbits().len());

@@ -123,13 +123,8 @@ fn portable_yukawa_block(
     let (mut ys, mut ws) = ([[0.0f64; LANES]; PASS], [[0.0f64; LANES]; PASS]);
     let (mut gx, mut gy, mut gz) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
     for start in (0..src.m.len()).step_by(PASS) {
-        let n = (src.m.len() - start).min(PASS);
-        let (ex, ey, ez) = (
-            &src.x[start..][..n],
-            &src.y[start..][..n],
-            &src.z[start..][..n],
-        );
-        let m = &src.m[start..][..n];
+        let [ex, ey, ez, m] = src.pass(start, PASS);
+        let n = ex.len();
         for i in 0..n {
             for l in 0..LANES {
                 let (dx, dy, dz) = (ex[i] - nx[l], ey[i] - ny[l], ez[i] - nz[l]);

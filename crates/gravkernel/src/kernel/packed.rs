@@ -79,6 +79,19 @@ impl<'a> Sources<'a> {
             m: &sources.m[..n],
         }
     }
+
+    /// The sources `start ..` of one pass of at most `pass` (fewer at the end): x, y, z and m,
+    /// each of the pass's length.
+    #[inline(always)]
+    pub(super) fn pass(&self, start: usize, pass: usize) -> [&'a [f64]; 4] {
+        let n = (self.m.len() - start).min(pass);
+        [
+            &self.x[start..][..n],
+            &self.y[start..][..n],
+            &self.z[start..][..n],
+            &self.m[start..][..n],
+        ]
+    }
 }
 
 /// Fixed-order pairwise reduction of one block of lane accumulators.

@@ -13,11 +13,10 @@
 //! code.
 #![allow(unsafe_code)]
 
-use super::exp::{EXP_UNDERFLOW, SHIFTER};
 use super::packed::{Sources, LANES};
 use super::x86::scaled_inv_r3_avx512;
 use super::x86_field::BlockField;
-use super::x86_yukawa::{exp2_avx2, exp2_sixteenths_avx512, SourceLaw, PASS};
+use super::x86_yukawa::{factor_avx2, factor_avx512, SourceLaw, PASS};
 use super::yukawa::YukawaLaw;
 use std::arch::x86_64::*;
 use std::f64::consts::LOG2_E;
@@ -105,19 +104,13 @@ unsafe fn field_yukawa_avx512(
         )
     };
     let one = _mm512_set1_pd(1.0);
-    let shifter = _mm512_set1_pd(SHIFTER);
     let y_scale = _mm512_set1_pd(law.y_scale);
-    let y_near = _mm512_set1_pd(EXP_UNDERFLOW * (16.0 * LOG2_E));
     let zero = _mm512_setzero_pd();
     let (mut y_buf, mut w_buf) = ([zero; PASS], [zero; PASS]);
     let (mut gx, mut gy, mut gz) = (zero, zero, zero);
     for start in (0..src.m.len()).step_by(PASS) {
-        let n = (src.m.len() - start).min(PASS);
-        let (ex, ey, ez) = (
-            &src.x[start..][..n],
-            &src.y[start..][..n],
-            &src.z[start..][..n],
-        );
+        let [ex, ey, ez, _] = src.pass(start, PASS);
+        let n = ex.len();
         let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
         for i in 0..n {
             let dx = _mm512_sub_pd(_mm512_set1_pd(ex[i]), nx);
@@ -128,22 +121,10 @@ unsafe fn field_yukawa_avx512(
             ys[i] = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, y_scale), r2), inv_r3);
             ws[i] = inv_r3;
         }
-        let per = &law.per_source;
-        let (newton, alpha, slope) = (
-            &per.newton[start..][..n],
-            &per.alpha[start..][..n],
-            &per.slope[start..][..n],
-        );
+        let [newton, alpha, slope] = law.per_source.pass(start, n);
         for i in 0..n {
-            let (yv, w) = (ys[i], ws[i]);
-            let t = _mm512_sub_pd(shifter, yv);
-            let s = _mm512_add_pd(yv, _mm512_sub_pd(t, shifter));
-            // Far lanes (x > EXP_UNDERFLOW) and NaN fail the ordered compare: exactly 0.
-            let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(yv, y_near);
-            let decay = exp2_sixteenths_avx512(t, s, near);
-            let growth = _mm512_fmadd_pd(_mm512_set1_pd(slope[i]), yv, _mm512_set1_pd(alpha[i]));
-            let factor = _mm512_fmadd_pd(decay, growth, _mm512_set1_pd(newton[i]));
-            let scale = _mm512_mul_pd(w, factor);
+            let factor = factor_avx512(ys[i], newton[i], alpha[i], slope[i]);
+            let scale = _mm512_mul_pd(ws[i], factor);
             gx = _mm512_fmadd_pd(scale, _mm512_sub_pd(_mm512_set1_pd(ex[i]), nx), gx);
             gy = _mm512_fmadd_pd(scale, _mm512_sub_pd(_mm512_set1_pd(ey[i]), ny), gy);
             gz = _mm512_fmadd_pd(scale, _mm512_sub_pd(_mm512_set1_pd(ez[i]), nz), gz);
@@ -170,9 +151,7 @@ unsafe fn field_yukawa_avx2(
     law: &Avx2FieldYukawa,
 ) -> BlockField {
     let one = _mm256_set1_pd(1.0);
-    let shifter = _mm256_set1_pd(SHIFTER);
     let y_scale = _mm256_set1_pd(law.y_scale);
-    let y_near = _mm256_set1_pd(EXP_UNDERFLOW * LOG2_E);
     let zero = _mm256_setzero_pd();
     let (mut y_buf, mut w_buf) = ([zero; PASS], [zero; PASS]);
     // SAFETY: k is 0 or 4, and each array holds 8 f64.
@@ -182,12 +161,8 @@ unsafe fn field_yukawa_avx2(
         let (nx, ny, nz) = (load(x, k), load(y, k), load(z, k));
         let (mut gx, mut gy, mut gz) = (zero, zero, zero);
         for start in (0..src.m.len()).step_by(PASS) {
-            let n = (src.m.len() - start).min(PASS);
-            let (ex, ey, ez) = (
-                &src.x[start..][..n],
-                &src.y[start..][..n],
-                &src.z[start..][..n],
-            );
+            let [ex, ey, ez, _] = src.pass(start, PASS);
+            let n = ex.len();
             let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
             for i in 0..n {
                 let dx = _mm256_sub_pd(_mm256_set1_pd(ex[i]), nx);
@@ -198,22 +173,10 @@ unsafe fn field_yukawa_avx2(
                 ys[i] = _mm256_mul_pd(r, y_scale);
                 ws[i] = _mm256_div_pd(one, _mm256_mul_pd(r2, r));
             }
-            let per = &law.per_source;
-            let (newton, alpha, slope) = (
-                &per.newton[start..][..n],
-                &per.alpha[start..][..n],
-                &per.slope[start..][..n],
-            );
+            let [newton, alpha, slope] = law.per_source.pass(start, n);
             for i in 0..n {
-                let (yv, w) = (ys[i], ws[i]);
-                let t = _mm256_sub_pd(shifter, yv);
-                let s = _mm256_add_pd(yv, _mm256_sub_pd(t, shifter));
-                let near = _mm256_cmp_pd::<_CMP_LE_OQ>(yv, y_near);
-                let decay = exp2_avx2(t, s, near);
-                let growth =
-                    _mm256_fmadd_pd(_mm256_set1_pd(slope[i]), yv, _mm256_set1_pd(alpha[i]));
-                let factor = _mm256_fmadd_pd(decay, growth, _mm256_set1_pd(newton[i]));
-                let scale = _mm256_mul_pd(w, factor);
+                let factor = factor_avx2(ys[i], newton[i], alpha[i], slope[i]);
+                let scale = _mm256_mul_pd(ws[i], factor);
                 gx = _mm256_fmadd_pd(scale, _mm256_sub_pd(_mm256_set1_pd(ex[i]), nx), gx);
                 gy = _mm256_fmadd_pd(scale, _mm256_sub_pd(_mm256_set1_pd(ey[i]), ny), gy);
                 gz = _mm256_fmadd_pd(scale, _mm256_sub_pd(_mm256_set1_pd(ez[i]), nz), gz);

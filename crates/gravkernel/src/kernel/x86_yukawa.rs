@@ -65,6 +65,46 @@ impl SourceLaw {
             slope: scaled(law.alpha * LN_2 / per_octave),
         }
     }
+
+    /// The scalars (newton, alpha, slope) of the sources `start .. start + n`.
+    #[inline(always)]
+    pub(super) fn pass(&self, start: usize, n: usize) -> [&[f64]; 3] {
+        [
+            &self.newton[start..][..n],
+            &self.alpha[start..][..n],
+            &self.slope[start..][..n],
+        ]
+    }
+}
+
+/// One source's factor m newton + m alpha (1 + r/lambda) e^(-r/lambda) on 8 lanes, from
+/// y = 16 r log2(e) / lambda and the source's scalars of [`SourceLaw`] (N = 16): the modal and
+/// the field loops evaluate the law through this one function.
+#[inline]
+#[target_feature(enable = "avx512f")]
+pub(super) fn factor_avx512(y: __m512d, newton: f64, alpha: f64, slope: f64) -> __m512d {
+    let shifter = _mm512_set1_pd(SHIFTER);
+    let t = _mm512_sub_pd(shifter, y);
+    let s = _mm512_add_pd(y, _mm512_sub_pd(t, shifter));
+    // Far lanes (x > EXP_UNDERFLOW) and NaN fail the ordered compare: exactly 0.
+    let y_near = _mm512_set1_pd(EXP_UNDERFLOW * (16.0 * LOG2_E));
+    let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(y, y_near);
+    let decay = exp2_sixteenths_avx512(t, s, near);
+    let growth = _mm512_fmadd_pd(_mm512_set1_pd(slope), y, _mm512_set1_pd(alpha));
+    _mm512_fmadd_pd(decay, growth, _mm512_set1_pd(newton))
+}
+
+/// [`factor_avx512`] on 4 lanes from y = r log2(e) / lambda (N = 1).
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+pub(super) fn factor_avx2(y: __m256d, newton: f64, alpha: f64, slope: f64) -> __m256d {
+    let shifter = _mm256_set1_pd(SHIFTER);
+    let t = _mm256_sub_pd(shifter, y);
+    let s = _mm256_add_pd(y, _mm256_sub_pd(t, shifter));
+    let near = _mm256_cmp_pd::<_CMP_LE_OQ>(y, _mm256_set1_pd(EXP_UNDERFLOW * LOG2_E));
+    let decay = exp2_avx2(t, s, near);
+    let growth = _mm256_fmadd_pd(_mm256_set1_pd(slope), y, _mm256_set1_pd(alpha));
+    _mm256_fmadd_pd(decay, growth, _mm256_set1_pd(newton))
 }
 
 /// 2^(j/16), j = 0..16, correctly rounded (the AVX-512 exponential's table).
@@ -108,7 +148,7 @@ static SIXTEENTHS_BITS: [u64; 16] = {
 /// -1022), times the degree-6 polynomial 2^(-s/16). Lanes outside `near` are exactly 0.
 #[inline]
 #[target_feature(enable = "avx512f")]
-pub(super) fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
+fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> __m512d {
     let mut p = _mm512_set1_pd(EXP2_NEG_SIXTEENTHS[0]);
     for c in &EXP2_NEG_SIXTEENTHS[1..] {
         p = _mm512_fmadd_pd(p, s, _mm512_set1_pd(*c));
@@ -130,7 +170,7 @@ pub(super) fn exp2_sixteenths_avx512(t: __m512d, s: __m512d, near: __mmask8) -> 
 /// exponent bits (normal where `near` is set, 0 elsewhere) times the degree-11 polynomial.
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn exp2_avx2(t: __m256d, s: __m256d, near: __m256d) -> __m256d {
+fn exp2_avx2(t: __m256d, s: __m256d, near: __m256d) -> __m256d {
     let mut p = _mm256_set1_pd(EXP2_NEG[0]);
     for c in &EXP2_NEG[1..] {
         p = _mm256_fmadd_pd(p, s, _mm256_set1_pd(*c));
@@ -201,21 +241,15 @@ pub(super) fn exp_neg_lanes_avx2(x: [f64; 4]) -> Option<[f64; 4]> {
 unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
     let per_source = SourceLaw::new(src, law, 16.0);
     let one = _mm512_set1_pd(1.0);
-    let shifter = _mm512_set1_pd(SHIFTER);
     let y_scale = _mm512_set1_pd(law.inverse_range * (16.0 * LOG2_E));
-    let y_near = _mm512_set1_pd(EXP_UNDERFLOW * (16.0 * LOG2_E));
     let (mut y_buf, mut w_buf) = ([_mm512_setzero_pd(); PASS], [_mm512_setzero_pd(); PASS]);
     let mut total = 0.0;
     for c in 0..nodes.chunks() {
         let [nx, ny, nz, px, py, pz] = node_block_avx512(nodes, c);
         let mut acc = _mm512_setzero_pd();
         for start in (0..src.m.len()).step_by(PASS) {
-            let n = (src.m.len() - start).min(PASS);
-            let (ex, ey, ez) = (
-                &src.x[start..][..n],
-                &src.y[start..][..n],
-                &src.z[start..][..n],
-            );
+            let [ex, ey, ez, _] = src.pass(start, PASS);
+            let n = ex.len();
             let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
             for i in 0..n {
                 let dx = _mm512_sub_pd(_mm512_set1_pd(ex[i]), nx);
@@ -228,21 +262,10 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
                 ys[i] = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(r2, y_scale), r2), inv_r3);
                 ws[i] = _mm512_mul_pd(inv_r3, dot);
             }
-            let newton = &per_source.newton[start..][..n];
-            let (alpha, slope) = (
-                &per_source.alpha[start..][..n],
-                &per_source.slope[start..][..n],
-            );
+            let [newton, alpha, slope] = per_source.pass(start, n);
             for i in 0..n {
-                let (y, w) = (ys[i], ws[i]);
-                let t = _mm512_sub_pd(shifter, y);
-                let s = _mm512_add_pd(y, _mm512_sub_pd(t, shifter));
-                // Far lanes (x > EXP_UNDERFLOW) and NaN fail the ordered compare: exactly 0.
-                let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(y, y_near);
-                let decay = exp2_sixteenths_avx512(t, s, near);
-                let growth = _mm512_fmadd_pd(_mm512_set1_pd(slope[i]), y, _mm512_set1_pd(alpha[i]));
-                let factor = _mm512_fmadd_pd(decay, growth, _mm512_set1_pd(newton[i]));
-                acc = _mm512_fmadd_pd(w, factor, acc);
+                let factor = factor_avx512(ys[i], newton[i], alpha[i], slope[i]);
+                acc = _mm512_fmadd_pd(ws[i], factor, acc);
             }
         }
         total += reduce_avx512(acc);
@@ -256,9 +279,7 @@ unsafe fn modal_sum_yukawa_avx512(nodes: &PackedNodes, src: &Sources<'_>, law: Y
 unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: YukawaLaw) -> f64 {
     let per_source = SourceLaw::new(src, law, 1.0);
     let one = _mm256_set1_pd(1.0);
-    let shifter = _mm256_set1_pd(SHIFTER);
     let y_scale = _mm256_set1_pd(law.inverse_range * LOG2_E);
-    let y_near = _mm256_set1_pd(EXP_UNDERFLOW * LOG2_E);
     let zero = _mm256_setzero_pd();
     let (mut y_buf, mut w_buf) = ([[zero; 2]; PASS], [[zero; 2]; PASS]);
     let mut total = 0.0;
@@ -269,12 +290,8 @@ unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: Yuk
         ];
         let mut acc = [zero; 2];
         for start in (0..src.m.len()).step_by(PASS) {
-            let n = (src.m.len() - start).min(PASS);
-            let (ex, ey, ez) = (
-                &src.x[start..][..n],
-                &src.y[start..][..n],
-                &src.z[start..][..n],
-            );
+            let [ex, ey, ez, _] = src.pass(start, PASS);
+            let n = ex.len();
             let (ys, ws) = (&mut y_buf[..n], &mut w_buf[..n]);
             for i in 0..n {
                 let (sx, sy, sz) = (
@@ -296,23 +313,11 @@ unsafe fn modal_sum_yukawa_avx2(nodes: &PackedNodes, src: &Sources<'_>, law: Yuk
                     ws[i][h] = _mm256_mul_pd(inv_r3, dot);
                 }
             }
-            let newton = &per_source.newton[start..][..n];
-            let (alpha, slope) = (
-                &per_source.alpha[start..][..n],
-                &per_source.slope[start..][..n],
-            );
+            let [newton, alpha, slope] = per_source.pass(start, n);
             for i in 0..n {
-                let (m_newton, m_alpha) = (_mm256_set1_pd(newton[i]), _mm256_set1_pd(alpha[i]));
-                let m_slope = _mm256_set1_pd(slope[i]);
                 for h in 0..2 {
-                    let (y, w) = (ys[i][h], ws[i][h]);
-                    let t = _mm256_sub_pd(shifter, y);
-                    let s = _mm256_add_pd(y, _mm256_sub_pd(t, shifter));
-                    let near = _mm256_cmp_pd::<_CMP_LE_OQ>(y, y_near);
-                    let decay = exp2_avx2(t, s, near);
-                    let growth = _mm256_fmadd_pd(m_slope, y, m_alpha);
-                    let factor = _mm256_fmadd_pd(decay, growth, m_newton);
-                    acc[h] = _mm256_fmadd_pd(w, factor, acc[h]);
+                    let factor = factor_avx2(ys[i][h], newton[i], alpha[i], slope[i]);
+                    acc[h] = _mm256_fmadd_pd(ws[i][h], factor, acc[h]);
                 }
             }
         }

@@ -78,13 +78,8 @@ pub(super) fn portable_sum_yukawa(nodes: &PackedNodes, src: &Sources<'_>, law: Y
         let (px, py, pz) = (block(&nodes.px), block(&nodes.py), block(&nodes.pz));
         let mut acc = [0.0f64; LANES];
         for start in (0..src.m.len()).step_by(PASS) {
-            let n = (src.m.len() - start).min(PASS);
-            let (ex, ey, ez) = (
-                &src.x[start..][..n],
-                &src.y[start..][..n],
-                &src.z[start..][..n],
-            );
-            let m = &src.m[start..][..n];
+            let [ex, ey, ez, m] = src.pass(start, PASS);
+            let n = ex.len();
             for i in 0..n {
                 for l in 0..LANES {
                     let (dx, dy, dz) = (ex[i] - nx[l], ey[i] - ny[l], ez[i] - nz[l]);

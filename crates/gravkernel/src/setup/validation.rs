@@ -96,34 +96,33 @@ impl Setup {
 
     /// Smallest d0 > 0 beyond which rotor `index` clears the detector (0 when it always does).
     pub fn min_distance(&self, index: usize) -> f64 {
-        if self.vertical_gap(index) > 0.0 {
-            return 0.0;
-        }
-        // The centre's offset from d0 along y does not depend on d0.
-        let [x, y_at_zero, _] = self.centre(index, 0.0);
-        let dx = (-x).max(x - self.detector.length).max(0.0);
-        let r = self.swept_radius(index);
-        if dx > r {
-            0.0
-        } else {
-            (0.5 * self.detector.width + (r * r - dx * dx).sqrt() - y_at_zero).max(0.0)
-        }
+        self.swept_chord(index)
+            .map_or(0.0, |(y_at_zero, half_chord)| {
+                (0.5 * self.detector.width + half_chord - y_at_zero).max(0.0)
+            })
     }
 
     /// Largest d0 at which rotor `index`, offset along -y past the detector, clears it on the
     /// other side (0 when no d0 > 0 does).
     pub fn clear_below(&self, index: usize) -> f64 {
+        self.swept_chord(index)
+            .map_or(0.0, |(y_at_zero, half_chord)| {
+                (-0.5 * self.detector.width - half_chord - y_at_zero).max(0.0)
+            })
+    }
+
+    /// Where rotor `index`'s swept circle can meet the detector in plan: its centre's y at
+    /// d0 = 0 (the offset from d0 does not depend on d0) and the circle's half chord over the
+    /// detector's nearest point along x; `None` where the rotor passes above or below the
+    /// detector, or beyond its ends.
+    fn swept_chord(&self, index: usize) -> Option<(f64, f64)> {
         if self.vertical_gap(index) > 0.0 {
-            return 0.0;
+            return None;
         }
         let [x, y_at_zero, _] = self.centre(index, 0.0);
         let dx = (-x).max(x - self.detector.length).max(0.0);
         let r = self.swept_radius(index);
-        if dx > r {
-            0.0
-        } else {
-            (-0.5 * self.detector.width - (r * r - dx * dx).sqrt() - y_at_zero).max(0.0)
-        }
+        (dx <= r).then(|| (y_at_zero, (r * r - dx * dx).sqrt()))
     }
 
     /// Checks that `d0` is finite and positive and that every bar clears the detector there.
