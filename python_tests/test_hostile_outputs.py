@@ -372,3 +372,12 @@ def test_an_extreme_value_in_an_error_is_printed_short(radius: float, inner_radi
     o = run(Job(args=("setup", "--setup", "s.toml"), cwd=tmp_path))
     line = assert_user_error(o, "inner_radius")
     assert len(line) <= MAX_ERROR_LINE and f"{radius:.6g}" in line, line
+
+
+@pytest.mark.parametrize("harmonic", [0, 32, 10**6])
+def test_every_refused_harmonic_names_the_same_allowed_range(harmonic: int) -> None:
+    """A harmonic below 1 and one at or past Nyquist are refused with the one range the sweep
+    takes, 1 to angles/2 - 1 (the zero's message once said "1 to 32" for 64 angles)."""
+    with pytest.raises(gravpy.errors.OutOfRangeError, match=r"from 1 to 31, below the Nyquist harmonic angles/2 = 32"):
+        gravpy.sweep(d0=0.3, configs=["CCW-CW"], harmonics=[harmonic],
+                     resolution=gravpy.Resolution.default().replace(angles=64))

@@ -182,7 +182,7 @@ def checked_harmonics(harmonics: Iterable[Any], angles: int, threads: Optional[i
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 0 < int(n) < 2**31:
             raise OutOfRangeError(
                 f"harmonic = {n!r} is not allowed: it must be an integer from 1 to "
-                f"{angles // 2} (half the angle samples)"
+                f"{max_harmonic(angles)}, below the Nyquist harmonic angles/2 = {angles // 2}"
             )
         out.append(int(n))
     check_threads(threads)
